@@ -1,0 +1,18 @@
+# Script mode: list the CppUTest groups of EXE and write one add_test() per group into OUT.
+string(REPLACE "|" ";" emulator "${EMULATOR}")
+execute_process(COMMAND ${emulator} ${EXE} -lg
+  OUTPUT_VARIABLE groups RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "listing test groups of ${EXE} failed (${rc}): ${err}")
+endif()
+separate_arguments(groups)
+set(content "")
+foreach(group IN LISTS groups)
+  set(cmd "")
+  foreach(part IN LISTS emulator)
+    string(APPEND cmd " [==[${part}]==]")
+  endforeach()
+  string(APPEND content "add_test([==[${PREFIX}.${group}]==]${cmd} [==[${EXE}]==] -sg [==[${group}]==])\n")
+  string(APPEND content "set_tests_properties([==[${PREFIX}.${group}]==] PROPERTIES WORKING_DIRECTORY [==[${WORKDIR}]==])\n")
+endforeach()
+file(WRITE ${OUT} "${content}")

@@ -1,0 +1,16 @@
+# Compiler flags every moccd target gets: warnings high, optionally fatal, optional sanitizers.
+add_library(moccd_build_flags INTERFACE)
+target_compile_options(moccd_build_flags INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual
+  -Wcast-align -Wformat=2 -Wimplicit-fallthrough -Wmissing-declarations
+  $<$<BOOL:${MOCCD_WERROR}>:-Werror>)
+if(MOCCD_SANITIZE)
+  target_compile_options(moccd_build_flags INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(moccd_build_flags INTERFACE -fsanitize=address,undefined)
+  target_compile_definitions(moccd_build_flags INTERFACE MOCCD_SANITIZE=1)
+endif()
+if(MOCCD_BUILD_TESTS)
+  # Second guard of the no-heap contract: Eigen asserts if it allocates while a test forbids it.
+  target_compile_definitions(moccd_build_flags INTERFACE EIGEN_RUNTIME_NO_MALLOC)
+endif()

@@ -1,0 +1,74 @@
+// The capture interface every backend implements: the file HAL (replay), V4L2 and libcamera.
+// A source delivers synchronized frame sets borrowed from a pool it allocated in start(); the
+// caller returns each set with release(). After start() no call allocates.
+#pragma once
+
+#include <cstdint>
+
+#include "moccd/capacity.hpp"
+#include "moccd/image.hpp"
+#include "moccd/status.hpp"
+
+namespace moccd {
+namespace hal {
+
+// One camera's contribution to a frame set.
+struct CameraFrame {
+  bool present = false;              // false: this camera delivered nothing usable for this set
+  ImageView image;                   // valid while the set is borrowed
+  std::uint64_t timestamp_ns = 0;    // CLOCK_MONOTONIC; start of exposure where the source knows it
+  std::uint32_t sequence = 0;        // the camera's own frame counter
+  std::uint32_t dropped_before = 0;  // frames this camera lost since its previous delivered frame
+};
+
+// Up to kMaxCameras images taken at (nearly) the same time.
+struct FrameSet {
+  std::uint64_t frame_index = 0;   // running frame number (a replay: the file's frame number)
+  std::uint64_t timestamp_ns = 0;  // capture time of the set: earliest present camera
+  std::int64_t skew_ns = 0;        // latest minus earliest timestamp of the present cameras
+  int camera_count = 0;            // cameras of the rig, present or not
+  CameraFrame cameras[capacity::kMaxCameras];
+
+  int present_count() const {
+    int n = 0;
+    for (int c = 0; c < camera_count; ++c) n += cameras[c].present ? 1 : 0;
+    return n;
+  }
+};
+
+// Counters a source keeps from start(); a daemon reports them.
+struct CaptureStats {
+  std::uint64_t sets_delivered = 0;
+  std::uint64_t incomplete_sets = 0;  // sets delivered with at least one camera missing
+  std::uint64_t frames_dropped = 0;   // frames lost before pairing (sequence gaps, pool full)
+  std::uint64_t unpaired_frames = 0;  // frames discarded because no partner arrived in tolerance
+  std::uint64_t errors = 0;           // device or file errors reported through last_error()
+};
+
+class CaptureSource {
+ public:
+  virtual ~CaptureSource() = default;
+
+  // Cameras this source delivers, known after construction from its configuration.
+  virtual int camera_count() const = 0;
+
+  // Opens devices or files and allocates every buffer. The only call that may allocate.
+  virtual Status start() = 0;
+
+  // Borrows the next frame set, waiting at most timeout_ms. kEndOfStream ends a replay; kTimeout
+  // means nothing arrived. A set with missing cameras is still delivered (check `present`).
+  virtual Status acquire(const FrameSet** frames, int timeout_ms) = 0;
+
+  // Returns a borrowed set to the pool. Every acquired set must be released exactly once.
+  virtual void release(const FrameSet* frames) = 0;
+
+  virtual void stop() = 0;
+
+  // The reason behind the latest non-ok status, naming the file or device.
+  virtual const Message& last_error() const = 0;
+
+  virtual CaptureStats stats() const = 0;
+};
+
+}  // namespace hal
+}  // namespace moccd

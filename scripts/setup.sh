@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Installs exactly what moccd needs on Debian 12, and nothing when it is already there.
+# Usage: scripts/setup.sh            host build, tests, tools and the aarch64 cross build
+set -euo pipefail
+
+need_root() { if [ "$(id -u)" -ne 0 ]; then echo "sudo"; fi; }
+SUDO=$(need_root)
+
+# Host: compiler, build tools, libraries of the core and the tools, reference libraries of tests.
+host_packages=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev            # fixed-size matrices of the core
+  libyaml-cpp-dev          # rig, sequence and configuration files (init only)
+  cpputest                 # unit tests
+  libgsl-dev               # tests: GSL's Akima interpolation as the reference
+  libopencv-dev            # tests: cv::projectPoints as the reference; renderer: reads photographs
+  opencv-doc               # renderer: real photographs for cluttered backgrounds
+)
+# Cross build for the 64-bit ARM sensor head, with qemu to run its tests on this machine.
+cross_packages=(g++-aarch64-linux-gnu qemu-user)
+# Target libraries of the core and its tests, through Debian multiarch. libyaml-cpp-dev is not
+# co-installable across architectures, so its arm64 headers and CMake files are unpacked into
+# build/deps/aarch64 (see unpack_cross_dev below) and only its runtime is installed.
+cross_target_packages=(libcpputest-dev:arm64 libyaml-cpp0.7:arm64)
+cross_unpacked_packages=(libyaml-cpp-dev:arm64 libyaml-cpp0.7:arm64)
+deps_dir="$(cd "$(dirname "$0")/.." && pwd)/build/deps/aarch64"
+
+unpack_cross_dev() {
+  local marker="$deps_dir/.unpacked"
+  if [ -f "$marker" ] && [ "$(cat "$marker")" = "${cross_unpacked_packages[*]}" ]; then return; fi
+  echo "setup: unpacking ${cross_unpacked_packages[*]} into $deps_dir"
+  local tmp
+  tmp=$(mktemp -d)
+  chmod 777 "$tmp"
+  (cd "$tmp" && apt-get download "${cross_unpacked_packages[@]}" > /dev/null)
+  rm -rf "$deps_dir"
+  mkdir -p "$deps_dir"
+  for deb in "$tmp"/*.deb; do dpkg-deb -x "$deb" "$deps_dir"; done
+  rm -rf "$tmp"
+  echo "${cross_unpacked_packages[*]}" > "$marker"
+}
+
+missing=()
+for p in "${host_packages[@]}" "${cross_packages[@]}" "${cross_target_packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: every package is installed"
+else
+  echo "setup: installing ${missing[*]}"
+  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    echo "setup: enabling the arm64 architecture for cross-build libraries (dpkg multiarch)"
+    $SUDO dpkg --add-architecture arm64
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+unpack_cross_dev
+echo "setup: done"

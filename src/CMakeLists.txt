@@ -1,0 +1,24 @@
+# The tracker core: geometry, MOCCD, Kalman bank, tracker. Eigen only; no I/O, no heap after init.
+moccd_folder_library(moccd ${CMAKE_CURRENT_SOURCE_DIR}/core PUBLIC Eigen3::Eigen)
+target_include_directories(moccd PUBLIC ${PROJECT_SOURCE_DIR}/include)
+add_library(moccd::core ALIAS moccd)
+
+# Init-time file formats (rig, sequence, configuration) on top of yaml-cpp.
+moccd_folder_library(moccd_io ${CMAKE_CURRENT_SOURCE_DIR}/io PUBLIC moccd yaml-cpp)
+add_library(moccd::io ALIAS moccd_io)
+
+# Optional parts, each in a folder of its own; present folders are built.
+foreach(part IN ITEMS render reference)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
+
+if(MOCCD_BUILD_TOOLS)
+  file(GLOB tool_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*)
+  foreach(dir IN LISTS tool_dirs)
+    if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+      add_subdirectory(${dir})
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,30 @@
+# Shared runner and test utilities (allocation counter, floating-point trap plugin).
+add_library(moccd_test_support STATIC support/main.cpp support/heap_counter.cpp)
+target_link_libraries(moccd_test_support PUBLIC CppUTest::CppUTestExt CppUTest::CppUTest moccd Threads::Threads
+                      PRIVATE moccd_build_flags)
+target_include_directories(moccd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+# Reference libraries nobody here wrote, for tests only: GSL (Akima), OpenCV (projectPoints). They
+# are host packages (Debian does not make them co-installable for arm64), so the tests that use
+# them sit in folders marked HOST_ONLY.
+set(reference_libs "")
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(GSL REQUIRED)
+  find_package(OpenCV REQUIRED COMPONENTS core calib3d imgproc imgcodecs)
+  set(reference_libs GSL::gsl ${OpenCV_LIBS})
+endif()
+
+# Every folder of tests/ but support/ is one test binary with all project libraries.
+set(project_libs moccd moccd_io moccd_hal_common)
+foreach(optional IN ITEMS moccd_hal_file moccd_hal_v4l2 moccd_render moccd_reference)
+  if(TARGET ${optional})
+    list(APPEND project_libs ${optional})
+  endif()
+endforeach()
+file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS test_dirs)
+  get_filename_component(area ${dir} NAME)
+  if(IS_DIRECTORY ${dir} AND NOT area STREQUAL "support" AND NOT area STREQUAL "data")
+    moccd_test_folder(${dir} LIBS ${project_libs} ${reference_libs})
+  endif()
+endforeach()
