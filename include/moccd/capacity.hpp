@@ -42,6 +42,11 @@ inline constexpr std::size_t kMaxImagePixels =
 // Frame sets in a capture source's pool: one being filled, one tracked, one published, one spare.
 inline constexpr int kFramePoolSlots = 4;
 
+// Driver buffers per camera of a streaming capture backend (V4L2 mmap buffers, libcamera frame
+// buffers). Each holds one raw image in driver memory (mmap, not heap); 4 are the usual choice,
+// the per-camera bookkeeping is a few hundred bytes a buffer.
+inline constexpr int kMaxCaptureBuffers = 8;
+
 // Longest file path any init-time parser keeps, and the length of a status message.
 inline constexpr int kMaxPathLength = 512;
 inline constexpr int kMaxMessageLength = 256;
