@@ -11,6 +11,7 @@ host_packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev            # fixed-size matrices of the core
   libyaml-cpp-dev          # rig, sequence and configuration files (init only)
+  libsodium-dev            # pose stream: HMAC-SHA256 authentication
   cpputest                 # unit tests
   libgsl-dev               # tests: GSL's Akima interpolation as the reference
   libopencv-dev            # tests: cv::projectPoints as the reference; renderer: reads photographs
@@ -21,7 +22,7 @@ cross_packages=(g++-aarch64-linux-gnu qemu-user)
 # Target libraries of the core and its tests, through Debian multiarch. libyaml-cpp-dev is not
 # co-installable across architectures, so its arm64 headers and CMake files are unpacked into
 # build/deps/aarch64 (see unpack_cross_dev below) and only its runtime is installed.
-cross_target_packages=(libcpputest-dev:arm64 libyaml-cpp0.7:arm64)
+cross_target_packages=(libcpputest-dev:arm64 libyaml-cpp0.7:arm64 libsodium-dev:arm64)
 cross_unpacked_packages=(libyaml-cpp-dev:arm64 libyaml-cpp0.7:arm64)
 deps_dir="$(cd "$(dirname "$0")/.." && pwd)/build/deps/aarch64"
 
@@ -40,9 +41,19 @@ unpack_cross_dev() {
   echo "${cross_unpacked_packages[*]}" > "$marker"
 }
 
+# libsystemd (daemon: readiness and watchdog) is Multi-Arch: same, so the arm64 and host packages
+# must have one version. systemd itself depends on exactly its libsystemd0, so the development
+# packages are pinned to the libsystemd0 already installed instead of upgrading systemd.
+systemd_version=$(dpkg-query -W -f='${Version}' libsystemd0:amd64 2>/dev/null || true)
+pin() { if [ -n "$systemd_version" ]; then echo "$1=$systemd_version"; else echo "$1"; fi; }
+systemd_packages=("$(pin libsystemd-dev)" "$(pin libsystemd-dev:arm64)" "$(pin libsystemd0:arm64)")
+# Packaging (CPack DEB runs dpkg-deb; `file` serves dpkg-shlibdeps) and the flash script (ssh, scp).
+tool_packages=(dpkg-dev file openssh-client)
+
 missing=()
-for p in "${host_packages[@]}" "${cross_packages[@]}" "${cross_target_packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+for p in "${host_packages[@]}" "${cross_packages[@]}" "${cross_target_packages[@]}" \
+         "${systemd_packages[@]}" "${tool_packages[@]}"; do
+  dpkg-query -W -f='${Status}' "${p%%=*}" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 
 if [ ${#missing[@]} -eq 0 ]; then
