@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test: host (optimised), host under ASan+UBSan, and the aarch64
-# cross build under qemu. Exits non-zero on any failure; ends with CTest's summary.
+# cross build under qemu, then (with the host preset) the capture test in a qemu-system VM
+# (scripts/vm-capture-test.sh). Exits non-zero on any failure; ends with a summary.
 # Usage: scripts/test.sh [host|host-debug|aarch64 ...]   (default: all three)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,6 +28,15 @@ for preset in "${presets[@]}"; do
   summary+=("${preset}: ${result}: $(grep -E 'tests passed|tests failed' "$log" | tail -n 1)")
   rm -f "$log"
 done
+
+# The capture backends against the kernel's own virtual drivers, in a VM (needs the host build).
+if printf '%s\n' "${presets[@]}" | grep -qx host; then
+  echo "=== vm: capture backends on vivid under qemu"
+  log=$(mktemp)
+  if scripts/vm-capture-test.sh 2>&1 | tee "$log"; then result="passed"; else result="FAILED"; status=1; fi
+  summary+=("vm-capture: ${result}: $(grep -E '^vm-capture-test: (prepare|SKIPPED)' "$log" | tail -n 1)")
+  rm -f "$log"
+fi
 
 echo
 echo "=== summary"

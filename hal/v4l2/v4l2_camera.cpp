@@ -72,12 +72,16 @@ Status V4l2Camera::open(V4l2System& system, const V4l2CameraSettings& settings,
   for (int i = 0; i < buffer_count_; ++i) {
     if (!queue(i)) return fail(Status::kIoError, error, "VIDIOC_QBUF");
   }
+  return Status::kOk;
+}
+
+Status V4l2Camera::start_streaming(Message& error) {
   int type = static_cast<int>(type_);
-  if (system.ioctl(fd_, VIDIOC_STREAMON, &type) < 0) {
+  if (system_->ioctl(fd_, VIDIOC_STREAMON, &type) < 0) {
     return fail(Status::kIoError, error, "VIDIOC_STREAMON");
   }
   streaming_ = true;
-  last_frame_ns_ = system.monotonic_ns();
+  last_frame_ns_ = system_->monotonic_ns();
   return Status::kOk;
 }
 
@@ -297,7 +301,8 @@ V4l2Camera::Poll V4l2Camera::dequeue(Message& error) {
     frame.buffer = index;
     std::uint64_t stamp = static_cast<std::uint64_t>(buffer.timestamp.tv_sec) * kNsPerSecond +
                           static_cast<std::uint64_t>(buffer.timestamp.tv_usec) * 1000u;
-    if ((buffer.flags & V4L2_BUF_FLAG_TSTAMP_SRC_MASK) == V4L2_BUF_FLAG_TSTAMP_SRC_EOF) {
+    end_of_frame_ = (buffer.flags & V4L2_BUF_FLAG_TSTAMP_SRC_MASK) == V4L2_BUF_FLAG_TSTAMP_SRC_EOF;
+    if (end_of_frame_) {
       stamp = stamp > eof_offset_ns_ ? stamp - eof_offset_ns_ : 0;
     }
     frame.timestamp_ns = stamp;

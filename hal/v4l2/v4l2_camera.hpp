@@ -48,10 +48,12 @@ class V4l2Camera {
   V4l2Camera& operator=(const V4l2Camera&) = delete;
   ~V4l2Camera() { close(); }
 
-  // Opens, negotiates format, size and rate, maps and queues the buffers, starts streaming.
-  // `required_*` (non-zero) must match, so a reopened camera fits the frame pool it had.
+  // Opens, negotiates format, size and rate, maps and queues the buffers. `required_*` (non-zero)
+  // must match, so a reopened camera fits the frame pool it had.
   Status open(V4l2System& system, const V4l2CameraSettings& settings, int required_width,
               int required_height, Message& error);
+  // VIDIOC_STREAMON. Separate from open() so a rig starts all its free-running sensors together.
+  Status start_streaming(Message& error);
   void close();
   bool is_open() const { return fd_ >= 0; }
   int fd() const { return fd_; }
@@ -77,6 +79,8 @@ class V4l2Camera {
   bool multiplanar() const { return type_ == V4L2_BUF_TYPE_VIDEO_CAPTURE_MPLANE; }
   std::uint64_t frame_interval_ns() const { return frame_interval_ns_; }
   std::uint64_t last_frame_ns() const { return last_frame_ns_; }
+  // The latest frame's timestamp was taken at the end of the frame (V4L2_BUF_FLAG_TSTAMP_SRC_EOF).
+  bool end_of_frame_stamps() const { return end_of_frame_; }
 
  private:
   Status negotiate(const V4l2CameraSettings& settings, int required_width, int required_height,
@@ -113,6 +117,7 @@ class V4l2Camera {
   bool have_sequence_ = false;
   std::uint32_t last_sequence_ = 0;
   std::uint64_t last_frame_ns_ = 0;
+  bool end_of_frame_ = false;
   std::uint32_t error_drops_ = 0;  // buffers the driver flagged as corrupt since the last frame
   int fault_errno_ = 0;
   bool fault_unsupported_ = false;

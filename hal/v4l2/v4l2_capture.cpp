@@ -60,6 +60,14 @@ Status V4l2Capture::start() {
     state_[c] = State::kStreaming;
     lost_[c] = 0;
   }
+  // Streaming starts only once every camera is ready, so free-running sensors start in step.
+  for (int c = 0; c < config_.camera_count; ++c) {
+    const Status status = cameras_[c].start_streaming(error_);
+    if (!ok(status)) {
+      stop();
+      return status;
+    }
+  }
   if (interval == 0) interval = kFallbackIntervalNs;
   rules_.mode = config_.pairing;
   rules_.tolerance_ns = config_.tolerance_ns != 0 ? config_.tolerance_ns : interval / 2;
@@ -102,7 +110,8 @@ void V4l2Capture::reopen_failed(std::uint64_t now_ns) {
     // A camera that returns must fit the pool it had: same size. Failed attempts stay quiet; the
     // fault that closed it was reported.
     Message ignored;
-    if (ok(cameras_[c].open(system_, settings(c), pool_width_[c], pool_height_[c], ignored))) {
+    if (ok(cameras_[c].open(system_, settings(c), pool_width_[c], pool_height_[c], ignored)) &&
+        ok(cameras_[c].start_streaming(ignored))) {
       state_[c] = State::kStreaming;
     } else {
       retry_at_ns_[c] = now_ns + static_cast<std::uint64_t>(config_.reopen_interval_ms) * kNsPerMs;

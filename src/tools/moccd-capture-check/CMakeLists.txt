@@ -1,0 +1,10 @@
+# Checks a capture backend against real devices: run inside the VM test (scripts/vm-capture-test.sh)
+# on vivid (V4L2) and vimc (libcamera), or on the board's own cameras.
+set(libs moccd_hal_v4l2)
+if(TARGET moccd_hal_libcamera)
+  list(APPEND libs moccd_hal_libcamera)
+endif()
+moccd_folder_executable(${CMAKE_CURRENT_SOURCE_DIR} LIBS ${libs})
+if(TARGET moccd_hal_libcamera)
+  target_compile_definitions(moccd-capture-check PRIVATE MOCCD_HAVE_LIBCAMERA=1)
+endif()

@@ -1,0 +1,44 @@
+// moccd-capture-check: runs a capture backend against real devices and prints one line
+// "MOCCD_VM_RESULT <label> PASS|FAIL ..." that the VM test reads from the console.
+//   moccd-capture-check v4l2 [--multiplanar] [--label L] DEV0 DEV1 DEV2
+//   moccd-capture-check libcamera [--label L]
+#include <cstdio>
+#include <cstring>
+
+#include "v4l2_check.hpp"
+#ifdef MOCCD_HAVE_LIBCAMERA
+#include "libcamera_check.hpp"
+#endif
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s v4l2 [--multiplanar] [--label L] DEV0 DEV1 DEV2 | libcamera\n",
+                 argv[0]);
+    return 2;
+  }
+  const char* label = argv[1];
+  bool multiplanar = false;
+  const char* devices[3] = {nullptr, nullptr, nullptr};
+  int device_count = 0;
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--multiplanar") == 0) {
+      multiplanar = true;
+    } else if (std::strcmp(argv[i], "--label") == 0 && i + 1 < argc) {
+      label = argv[++i];
+    } else if (device_count < 3) {
+      devices[device_count++] = argv[i];
+    }
+  }
+  if (std::strcmp(argv[1], "v4l2") == 0) {
+    moccd::tools::V4l2CheckOptions options;
+    for (int c = 0; c < device_count; ++c) options.devices[c] = devices[c];
+    options.expect_multiplanar = multiplanar;
+    options.label = label;
+    return moccd::tools::run_v4l2_check(options);
+  }
+#ifdef MOCCD_HAVE_LIBCAMERA
+  if (std::strcmp(argv[1], "libcamera") == 0) return moccd::tools::run_libcamera_check(label);
+#endif
+  std::printf("MOCCD_VM_RESULT %s FAIL backend not built in\n", label);
+  return 2;
+}
