@@ -11,6 +11,7 @@
 
 #include "../geometry/geometry_fixtures.hpp"
 #include "moccd/camera.hpp"
+#include "moccd/io/rig_io.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -74,7 +75,14 @@ const bool kOpenCvWarmedUp = [] {
   CameraIntrinsics in;
   in.width = in.height = 2;
   in.fx = in.fy = 1;
-  return opencv_project(in, Mat4::Identity(), Vec3(0, 0, 1)).pixel.allFinite();
+  // yaml-cpp (behind our importer) and FileStorage likewise keep tables built on first use.
+  static Rig rig;
+  std::string error;
+  const bool imported = ok(import_opencv_calibration(kLeftIntrinsics, rig, error));
+  cv::FileStorage fs(kLeftIntrinsics, cv::FileStorage::READ);
+  cv::Mat K;
+  fs["camera_matrix"] >> K;
+  return imported && opencv_project(in, Mat4::Identity(), Vec3(0, 0, 1)).pixel.allFinite();
 }();
 
 }  // namespace
@@ -172,4 +180,44 @@ TEST(CameraAgainstOpenCv, StrongDistortionFoldIsRejectedWhereOpenCvFoldsBack) {
     check_against_opencv(camera, Vec3(r * 0.6, r * 0.8, 1), 1e-9, &checked);
   }
   LONGS_EQUAL(51, checked);
+}
+
+TEST(CameraAgainstOpenCv, ImportOfTheRealCalibrationFileMatchesFileStorage) {
+  CHECK(kOpenCvWarmedUp);
+  // The same file read by our importer and by OpenCV's own FileStorage; the board pose of a view
+  // through our rvec conversion against cv::Rodrigues; projections through both.
+  cv::FileStorage fs(kLeftIntrinsics, cv::FileStorage::READ);
+  CHECK_TEXT(fs.isOpened(), kLeftIntrinsics);
+  cv::Mat K, dist, extrinsics;
+  int width = 0, height = 0;
+  fs["camera_matrix"] >> K;
+  fs["distortion_coefficients"] >> dist;
+  fs["extrinsic_parameters"] >> extrinsics;
+  fs["image_width"] >> width;
+  fs["image_height"] >> height;
+  Rig rig;
+  std::string error;
+  for (int view = 0; view < extrinsics.rows; ++view) {
+    OpenCvImportOptions options;
+    options.board_view = view;
+    rig.camera_count = 0;
+    CHECK_TEXT(ok(import_opencv_calibration(kLeftIntrinsics, rig, error, options)), error.c_str());
+    const Camera& camera = rig.cameras[0];
+    const CameraIntrinsics& in = camera.intrinsics();
+    LONGS_EQUAL(width, in.width);
+    LONGS_EQUAL(height, in.height);
+    DOUBLES_EQUAL(K.at<double>(0, 0), in.fx, 0);
+    DOUBLES_EQUAL(K.at<double>(1, 1), in.fy, 0);
+    DOUBLES_EQUAL(K.at<double>(0, 2), in.cx, 0);
+    DOUBLES_EQUAL(K.at<double>(1, 2), in.cy, 0);
+    const double coefficients[5] = {in.k1, in.k2, in.p1, in.p2, in.k3};
+    for (int i = 0; i < 5; ++i) DOUBLES_EQUAL(dist.at<double>(i), coefficients[i], 0);
+    const cv::Vec3d rvec(extrinsics.at<double>(view, 0), extrinsics.at<double>(view, 1), extrinsics.at<double>(view, 2));
+    cv::Matx33d R;
+    cv::Rodrigues(rvec, R);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) DOUBLES_EQUAL(R(r, c), camera.R()(r, c), 1e-15);
+      DOUBLES_EQUAL(extrinsics.at<double>(view, 3 + r), camera.t()(r), 0);
+    }
+  }
 }
