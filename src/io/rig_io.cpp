@@ -449,7 +449,8 @@ Status import_opencv_calibration(const std::string& path, Rig& rig, std::string&
   return Status::kOk;
 }
 
-Status import_kalibr_camchain(const std::string& path, Rig& rig, std::string& error) {
+Status import_kalibr_camchain(const std::string& path, Rig& rig, std::string& error,
+                              const KalibrImportOptions& options) {
   rig.camera_count = 0;
   std::string text;
   YAML::Node root;
@@ -457,7 +458,7 @@ Status import_kalibr_camchain(const std::string& path, Rig& rig, std::string& er
   if (!parse_yaml(path, text, root, error)) return Status::kFormatError;
   Reader r(path, error);
   Rig loaded;
-  Mat4 T_world = Mat4::Identity();  // T_cn_world of the camera being read
+  Mat4 T_world = options.T_cam0_world;  // T_cn_world of the camera being read
   for (int n = 0;; ++n) {
     const std::string key = "cam" + std::to_string(n);
     if (!root[key].IsDefined()) {

@@ -467,6 +467,14 @@ TEST(RigIo, ImportsKalibrCamchain) {
   const Vec3 in_cam2 = (T21 * T10 * X.homogeneous()).head<3>();
   const Camera& c2 = rig.cameras[2];
   CHECK((c2.R() * X + c2.t() - in_cam2).norm() < 1e-15);
+  // Told where camera 0 is, the whole chain moves with it.
+  KalibrImportOptions options;
+  options.T_cam0_world.topLeftCorner<3, 3>() << 0, 0, 1, 1, 0, 0, 0, 1, 0;
+  options.T_cam0_world.topRightCorner<3, 1>() = Vec3(0.5, -0.2, 2.0);
+  Rig placed;
+  CHECK_TEXT(ok(import_kalibr_camchain(write("camchain.yaml", kKalibr), placed, error, options)), error.c_str());
+  CHECK(placed.cameras[0].T_cam_world() == options.T_cam0_world);
+  CHECK((placed.cameras[2].T_cam_world() - T21 * T10 * options.T_cam0_world).norm() < 1e-15);
 }
 
 TEST(RigIo, KalibrErrorsNameFileKeyAndProblem) {

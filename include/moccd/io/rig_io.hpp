@@ -39,11 +39,18 @@ struct OpenCvImportOptions {
 Status import_opencv_calibration(const std::string& path, Rig& rig, std::string& error,
                                  const OpenCvImportOptions& options = OpenCvImportOptions());
 
+struct KalibrImportOptions {
+  // Pose of camera 0 in the world: identity makes camera 0 the world frame.
+  Mat4 T_cam0_world = Mat4::Identity();
+};
+
 // Replaces the rig by the cameras of a Kalibr camchain.yaml (cam0, cam1, ... in order). Camera 0
-// defines the world frame; camera n's pose is T_cn_cnm1 times camera n-1's. Only camera_model
+// has options.T_cam0_world (by default it defines the world frame); camera n's pose is T_cn_cnm1
+// times camera n-1's. Only camera_model
 // pinhole with distortion_model radtan (or none) is accepted: intrinsics [fu fv pu pv],
 // distortion_coeffs [k1 k2 r1 r2] map to (k1, k2, p1, p2, k3 = 0), the pixel convention being
 // OpenCV's (Kalibr projects as OpenCV does).
-Status import_kalibr_camchain(const std::string& path, Rig& rig, std::string& error);
+Status import_kalibr_camchain(const std::string& path, Rig& rig, std::string& error,
+                              const KalibrImportOptions& options = KalibrImportOptions());
 
 }  // namespace moccd
