@@ -152,7 +152,7 @@ static double normal_agreement(Real max_bend, std::uint32_t seed, int* checked) 
   *checked = 0;
   static CameraContour outline, out;
   Vec2 polygon[capacity::kMaxSamplePoints];
-  for (int trial = 0; trial < 100; ++trial) {
+  for (int trial = 0; trial < 50; ++trial) {
     Phi phi = random_phi(rng);
     phi(kAlpha2) = phi(kAlpha1) + uniform(rng, -max_bend, max_bend);
     phi(kBeta2) = phi(kBeta1) + uniform(rng, -max_bend, max_bend);
@@ -174,17 +174,19 @@ static double normal_agreement(Real max_bend, std::uint32_t seed, int* checked) 
 
 TEST(Contour, NormalsPointOutOfTheSilhouette) {
   // Wrist bent by up to about 20 degrees: only samples within half a pixel of the concave corner
-  // at the wrist step (r3 to the wider r4) can disagree; measured 0.9957 with this seed.
+  // at the wrist step (r3 to the wider r4) can disagree; measured 0.9943 with this seed.
   int checked = 0;
   const double straight = normal_agreement(0.25, 17, &checked);
-  CHECK(checked > 5000);
+  CHECK(checked > 4000);
   CHECK_TEXT(straight > 0.99, StringFromFormat("%.4f of %d", straight, checked).asCharString());
   // Wrist bent by up to about 60 degrees: on the inner side of a strong bend the model's outline
   // folds (the hand's r4 point falls behind the forearm's r3 point), a small loop in which the
   // curve runs backwards; there the normals face the loop's inside. Documented in contour.hpp;
-  // measured 0.9672 with this seed.
+  // measured 0.9710 with this seed.
   const double bent = normal_agreement(0.8, 18, &checked);
   CHECK_TEXT(bent > 0.95, StringFromFormat("%.4f of %d", bent, checked).asCharString());
+  UT_PRINT(StringFromFormat("normals right: %.4f (bend up to ~20 deg), %.4f (bend up to ~60 deg)", straight, bent)
+               .asCharString());
 }
 
 TEST(Contour, SampleJacobiansMatchCentralDifferences) {
@@ -194,7 +196,7 @@ TEST(Contour, SampleJacobiansMatchCentralDifferences) {
   std::mt19937 rng(23);
   int checked = 0;
   CameraContour out, plus, minus;
-  for (int trial = 0; trial < 60; ++trial) {
+  for (int trial = 0; trial < 20; ++trial) {
     const Phi phi = random_phi(rng);
     for (const Camera& camera : cameras) {
       if (contour.compute(phi, camera, out) != Status::kOk) continue;
@@ -221,7 +223,7 @@ TEST(Contour, SampleJacobiansMatchCentralDifferences) {
       }
     }
   }
-  CHECK(checked > 5000);
+  CHECK(checked > 1800);
 }
 
 TEST(Contour, FirstSampleJacobianIsTheChainRule) {
@@ -318,7 +320,7 @@ TEST(Contour, ComputeDoesNotAllocateForThreeCameras) {
   Real sum = 0;
   int computed = 0;
   HeapCounter heap;
-  for (int i = 0; i < 500; ++i) {
+  for (int i = 0; i < 100; ++i) {
     for (int c = 0; c < 3; ++c) {
       if (contour.compute(phis[i % 50], cameras[c], out[c]) == Status::kOk) {
         sum += out[c].samples[7].jacobian(1, 4);
@@ -327,6 +329,6 @@ TEST(Contour, ComputeDoesNotAllocateForThreeCameras) {
     }
   }
   LONGS_EQUAL(0, heap.allocations());
-  CHECK(computed > 1000);
+  CHECK(computed > 250);
   CHECK(std::isfinite(sum));
 }

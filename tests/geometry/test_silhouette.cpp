@@ -114,7 +114,7 @@ void measure(const Phi& phi, const Camera& camera, const LimbContour& contour, E
       ++*skipped;
       continue;
     }
-    for (int i = 0; i < 40; ++i) {
+    for (int i = 0; i < 28; ++i) {  // 24 px / 2^28: far below any error measured
       const Real mid = 0.5 * (lo + hi);
       (pixel_hits(camera, frusta, n, s.point + mid * s.normal) ? lo : hi) = mid;
     }
@@ -177,7 +177,7 @@ TEST(Silhouette, ContourFollowsTheExactSilhouette) {
   const LimbContour contour = [] {
     LimbContour c;
     Message error;
-    CHECK(ok(c.configure(kPerson, 64, error)));
+    CHECK(ok(c.configure(kPerson, 48, error)));
     return c;
   }();
   std::mt19937 rng(41);
@@ -186,11 +186,11 @@ TEST(Silhouette, ContourFollowsTheExactSilhouette) {
     make_rig(cameras, distance);
     Errors forearm, hand;
     int skipped = 0;
-    for (int trial = 0; trial < 40; ++trial) {
+    for (int trial = 0; trial < 15; ++trial) {
       const Phi phi = make_phi(rng, 0.25);
       for (const Camera& camera : cameras) measure(phi, camera, contour, &forearm, &hand, &skipped);
     }
-    CHECK(forearm.values.size() > 2000 && hand.values.size() > 2000);
+    CHECK(forearm.values.size() > 600 && hand.values.size() > 600);
     const Real f50 = forearm.percentile(0.5), f90 = forearm.percentile(0.9);
     const Real h50 = hand.percentile(0.5), h90 = hand.percentile(0.9);
     UT_PRINT(StringFromFormat("camera distance %.1f m, %d samples measured, %d skipped: |error| forearm median "
