@@ -114,7 +114,7 @@ void measure(const Phi& phi, const Camera& camera, const LimbContour& contour, E
       ++*skipped;
       continue;
     }
-    for (int i = 0; i < 28; ++i) {  // 24 px / 2^28: far below any error measured
+    for (int i = 0; i < 22; ++i) {  // 24 px / 2^22 = 6e-6 px: far below any error measured
       const Real mid = 0.5 * (lo + hi);
       (pixel_hits(camera, frusta, n, s.point + mid * s.normal) ? lo : hi) = mid;
     }
