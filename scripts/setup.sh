@@ -12,6 +12,7 @@ host_packages=(
   libeigen3-dev            # fixed-size matrices of the core
   libyaml-cpp-dev          # rig, sequence and configuration files (init only)
   libsodium-dev            # pose stream: HMAC-SHA256 authentication
+  libcamera-dev            # libcamera capture backend (hal/libcamera)
   cpputest                 # unit tests
   libgsl-dev               # tests: GSL's Akima interpolation as the reference
   libopencv-dev            # tests: cv::projectPoints as the reference; renderer: reads photographs

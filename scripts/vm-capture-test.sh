@@ -2,11 +2,14 @@
 # Tests the capture backends against the kernel's own virtual drivers: boots Debian's kernel under
 # qemu-system-x86_64 (software emulation, no KVM, no network) with a small initramfs holding
 # busybox, the media modules and moccd-capture-check, which captures from three vivid devices
-# through the V4L2 backend (single-planar, then multi-planar) and prints one result line each.
-# The host reads the lines from the serial console and fails on a missing or failed result.
+# through the V4L2 backend (single-planar, then multi-planar) and, where the libcamera backend is
+# built, from vimc through libcamera (vimc is not in Debian's kernel: it is built here as an
+# out-of-tree module from linux-source with the matching linux-headers). Each prints one result
+# line; the host reads them from the serial console and fails on a missing or failed result.
 #
 # Usage: scripts/vm-capture-test.sh [path/to/moccd-capture-check]
 #   MOCCD_VM_TEST=skip   skips the test (said so on the output, exit 0)
+#   MOCCD_VM_LIBCAMERA_LOG='*:DEBUG'   libcamera's log levels inside the VM (default '*:ERROR')
 # Needs root for apt-get (sudo otherwise). Downloads and builds are cached under build/vm.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,9 +37,18 @@ fi
 [ -n "$kver" ] || fail "apt-cache cannot resolve linux-image-amd64 to a kernel version"
 say "kernel $kver"
 
-# Host tools: qemu and a static busybox for the initramfs.
+# The libcamera part runs where the host build has the libcamera backend.
+with_libcamera=0
+if grep -q '^LIBCAMERA_FOUND:INTERNAL=1' "$root/build/host/CMakeCache.txt" 2>/dev/null; then
+  with_libcamera=1
+fi
+
+# Host tools: qemu and a static busybox for the initramfs; for vimc the kernel's headers and
+# source (same version as the image) and libcamera's IPA modules.
+packages=(qemu-system-x86 busybox-static)
+[ $with_libcamera -eq 0 ] || packages+=("linux-headers-$kver" linux-source-6.1 libcamera-ipa)
 need=()
-for p in qemu-system-x86 busybox-static; do
+for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
 done
 if [ ${#need[@]} -gt 0 ]; then
@@ -67,11 +79,34 @@ if [ ! -x "$checker" ]; then
 fi
 [ -x "$checker" ] || fail "no checker binary at $checker"
 
+# vimc, built out of tree from the source package with the image's headers, cached per version.
+vimc_ko=""
+if [ $with_libcamera -eq 1 ]; then
+  source_version=$(dpkg-query -W -f='${Version}' linux-source-6.1)
+  headers_version=$(dpkg-query -W -f='${Version}' "linux-headers-$kver")
+  [ "$source_version" = "$headers_version" ] ||
+    fail "linux-source-6.1 $source_version does not match linux-headers-$kver $headers_version"
+  vdir="$work/vimc-$kver-$source_version"
+  vimc_ko="$vdir/vimc.ko"
+  if [ ! -f "$vimc_ko" ]; then
+    say "building vimc from linux-source-6.1 $source_version"
+    rm -rf "$vdir" && mkdir -p "$vdir/src"
+    tar -xJf /usr/src/linux-source-6.1.tar.xz -C "$vdir/src" --strip-components=5 \
+      --wildcards 'linux-source-6.1/drivers/media/test-drivers/vimc/*' ||
+      fail "cannot extract vimc from /usr/src/linux-source-6.1.tar.xz"
+    make -s -C "/usr/src/linux-headers-$kver" M="$vdir/src" CONFIG_VIDEO_VIMC=m modules \
+      -j "$(nproc)" > "$vdir/build.log" 2>&1 || { cat "$vdir/build.log"; fail "vimc does not build"; }
+    cp "$vdir/src/vimc.ko" "$vimc_ko"
+  fi
+  grep -aq "vermagic=$kver " "$vimc_ko" || fail "vimc.ko was not built for $kver"
+fi
+
 # Modules in load order: the package has no modules.dep, so follow each module's depends= field.
 declare -A module_path=() loaded=()
 order=()
 while IFS= read -r path; do
-  name=$(basename "$path" .ko)
+  name=${path##*/}
+  name=${name%.ko}
   module_path[${name//-/_}]=$path
 done < <(find "$moddir/kernel/drivers/media" -name '*.ko')
 add_module() {
@@ -86,6 +121,9 @@ add_module() {
   order+=("$key")
 }
 add_module vivid
+if [ -n "$vimc_ko" ]; then
+  for d in $(tr '\0' '\n' < "$vimc_ko" | sed -n 's/^depends=//p' | tr ',' ' '); do add_module "$d"; done
+fi
 
 # The initramfs: busybox, the modules, the checker with its shared libraries, and /init.
 rootfs="$work/rootfs"
@@ -102,6 +140,16 @@ copy_libs() {
   done
 }
 copy_libs "$checker"
+if [ -n "$vimc_ko" ]; then
+  cp "$vimc_ko" "$rootfs/modules/vimc.ko"
+  # libcamera's IPA modules (signed, loaded in-process), their proxies and data.
+  ipa=/usr/lib/x86_64-linux-gnu/libcamera
+  mkdir -p "$rootfs$ipa" "$rootfs/usr/share"
+  cp -a "$ipa"/ipa_vimc.so* "$ipa"/vimc_ipa_proxy "$rootfs$ipa/"
+  cp -a /usr/share/libcamera "$rootfs/usr/share/"
+  copy_libs "$ipa/ipa_vimc.so"
+  copy_libs "$ipa/vimc_ipa_proxy"
+fi
 cat > "$rootfs/init" <<'INIT'
 #!/bin/busybox sh
 /bin/busybox --install -s /bin
@@ -123,10 +171,22 @@ run_vivid() {
 }
 run_vivid 1 v4l2-single
 run_vivid 2 v4l2-multi --multiplanar
+if [ -f /modules/vimc.ko ]; then
+  insmod /modules/vimc.ko || echo "MOCCD_VM_RESULT libcamera-vimc FAIL insmod vimc"
+  n=0
+  while [ ! -e /dev/media0 ] && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
+  # No udev here: libcamera takes a node as ready once udev's database says it is initialised.
+  mkdir -p /run/udev/data
+  for node in /sys/class/video4linux/* /sys/bus/media/devices/*; do
+    [ -f "$node/dev" ] && echo "I:1" > "/run/udev/data/c$(cat "$node/dev")"
+  done
+  LIBCAMERA_LOG_LEVELS=$(cat /libcamera-log-levels) /moccd-capture-check libcamera --label libcamera-vimc
+fi
 echo MOCCD_VM_DONE
 poweroff -f
 INIT
 chmod +x "$rootfs/init"
+echo "${MOCCD_VM_LIBCAMERA_LOG:-*:ERROR}" > "$rootfs/libcamera-log-levels"  # e.g. '*:DEBUG'
 initrd="$work/initrd.cpio.gz"
 (cd "$rootfs" && find . | busybox cpio -o -H newc 2> /dev/null | gzip -1 > "$initrd")
 prepared=$(date +%s)
@@ -135,18 +195,22 @@ prepared=$(date +%s)
 log="$work/console.log"
 say "booting (log: $log)"
 set +e
+[ -n "${MOCCD_VM_PREPARE_ONLY:-}" ] && exit 0
 timeout --kill-after=5 240 qemu-system-x86_64 -m 512 -smp 1 -nographic -no-reboot -nic none \
   -monitor none -serial stdio -kernel "$vmlinuz" -initrd "$initrd" \
   -append "console=ttyS0 quiet loglevel=3 panic=-1 rdinit=/init" < /dev/null > "$log" 2>&1
 qemu_status=$?
 set -e
 finished=$(date +%s)
-tr -d '\r' < "$log" | grep -E '^(camera |unplug |fatal |check failed|MOCCD_VM_)' || true
+tr -d '\r' < "$log" | grep -E '^(camera |libcamera |unplug |fatal |check failed|MOCCD_VM_)' || true
 
 status=0
 [ $qemu_status -eq 0 ] || { say "qemu exited with $qemu_status"; status=1; }
 grep -q MOCCD_VM_DONE "$log" || { say "the VM did not finish its script"; status=1; }
-for label in v4l2-single v4l2-multi; do
+labels=(v4l2-single v4l2-multi)
+[ $with_libcamera -eq 0 ] || labels+=(libcamera-vimc)
+[ $with_libcamera -eq 1 ] || say "libcamera backend not built (no libcamera-dev): vimc part skipped"
+for label in "${labels[@]}"; do
   line=$(tr -d '\r' < "$log" | grep "^MOCCD_VM_RESULT $label " | tail -n 1)
   case "$line" in
     *" PASS "*) ;;

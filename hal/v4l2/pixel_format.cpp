@@ -11,8 +11,15 @@ const GreyFormat kFormats[] = {
     {V4L2_PIX_FMT_Y16, "Y16", 65535, 16},     {V4L2_PIX_FMT_Y16_BE, "Y16_BE", 65535, 16},
     {V4L2_PIX_FMT_Y12, "Y12", 4095, 16},      {V4L2_PIX_FMT_Y10, "Y10", 1023, 16},
     {V4L2_PIX_FMT_Y10P, "Y10P", 1023, 10},    {V4L2_PIX_FMT_GREY, "GREY", 255, 8},
+    // Colour as a last resort (test pipelines such as libcamera's vimc offer nothing else): luma.
+    {V4L2_PIX_FMT_RGB24, "RGB24", 255, 24},   {V4L2_PIX_FMT_BGR24, "BGR24", 255, 24},
 };
 constexpr int kFormatCount = static_cast<int>(sizeof kFormats / sizeof kFormats[0]);
+
+// ITU-R BT.601 luma in 8-bit integers; the weights add up to 256, so white stays 255.
+std::uint16_t luma(unsigned r, unsigned g, unsigned b) {
+  return static_cast<std::uint16_t>((77u * r + 150u * g + 29u * b + 128u) >> 8);
+}
 
 std::uint16_t little_endian(const std::uint8_t* p) {
   return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
@@ -28,6 +35,12 @@ void convert_row(std::uint32_t fourcc, const std::uint8_t* in, std::uint16_t* ou
       for (int x = 0; x < width; ++x) {
         out[x] = static_cast<std::uint16_t>((in[2 * x] << 8) | in[2 * x + 1]);
       }
+      break;
+    case V4L2_PIX_FMT_RGB24:
+      for (int x = 0; x < width; ++x) out[x] = luma(in[3 * x], in[3 * x + 1], in[3 * x + 2]);
+      break;
+    case V4L2_PIX_FMT_BGR24:
+      for (int x = 0; x < width; ++x) out[x] = luma(in[3 * x + 2], in[3 * x + 1], in[3 * x]);
       break;
     case V4L2_PIX_FMT_Y10P:
       // MIPI RAW10: four pixels in five bytes, the high 8 bits each, then their low 2 bits.

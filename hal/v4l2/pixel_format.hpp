@@ -1,5 +1,6 @@
 // The grey-scale pixel formats the V4L2 backend accepts and their conversion into the tracker's
-// 16-bit images. Conversions write into a pool image and never allocate.
+// 16-bit images (24-bit RGB is accepted last, as its luma). Conversions write into a pool image and
+// never allocate.
 #pragma once
 
 #include <cstddef>

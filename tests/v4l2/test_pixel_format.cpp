@@ -92,6 +92,21 @@ TEST(PixelFormat, Y10PackedUnpacksFourPixelsFromFiveBytes) {
   for (int i = 0; i < 6; ++i) LONGS_EQUAL(expected[i], out.samples[static_cast<std::size_t>(i)]);
 }
 
+TEST(PixelFormat, ColourBecomesItsLuma) {
+  // White, pure red, pure green, pure blue: 255, (77 * 255 + 128) >> 8 = 77, 149, 29.
+  const std::vector<std::uint8_t> rgb = {255, 255, 255, 255, 0, 0, 0, 255, 0, 0, 0, 255};
+  Image out(4, 1);
+  CHECK(convert_grey(format(V4L2_PIX_FMT_RGB24), rgb.data(), rgb.size(), 12, out.buffer));
+  const std::uint16_t expected[] = {255, 77, 149, 29};
+  for (int i = 0; i < 4; ++i) LONGS_EQUAL(expected[i], out.samples[static_cast<std::size_t>(i)]);
+  // The same bytes read as BGR: blue first.
+  Image bgr(4, 1);
+  CHECK(convert_grey(format(V4L2_PIX_FMT_BGR24), rgb.data(), rgb.size(), 12, bgr.buffer));
+  LONGS_EQUAL(29, bgr.samples[1]);
+  LONGS_EQUAL(77, bgr.samples[3]);
+  LONGS_EQUAL(255, bgr.buffer.max_value);
+}
+
 TEST(PixelFormat, RejectsShortBuffersAndShortLines) {
   const std::vector<std::uint8_t> raw(11, 0);
   Image out(3, 2);

@@ -7,7 +7,7 @@
 
 #include "v4l2_check.hpp"
 #ifdef MOCCD_HAVE_LIBCAMERA
-#include "libcamera_check.hpp"
+#include "with_libcamera/libcamera_check.hpp"
 #endif
 
 int main(int argc, char** argv) {
@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     return moccd::tools::run_v4l2_check(options);
   }
 #ifdef MOCCD_HAVE_LIBCAMERA
-  if (std::strcmp(argv[1], "libcamera") == 0) return moccd::tools::run_libcamera_check(label);
+  if (std::strcmp(argv[1], "libcamera") == 0) return moccd::tools::run_libcamera_check(label, 20);
 #endif
   std::printf("MOCCD_VM_RESULT %s FAIL backend not built in\n", label);
   return 2;

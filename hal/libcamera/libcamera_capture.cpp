@@ -1,0 +1,539 @@
+#include "libcamera/libcamera_capture.hpp"
+
+#include <libcamera/camera.h>
+#include <libcamera/camera_manager.h>
+#include <libcamera/control_ids.h>
+#include <libcamera/controls.h>
+#include <libcamera/formats.h>
+#include <libcamera/framebuffer.h>
+#include <libcamera/framebuffer_allocator.h>
+#include <libcamera/request.h>
+#include <libcamera/stream.h>
+#include <libcamera/version.h>
+#include <linux/videodev2.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <array>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "v4l2/pixel_format.hpp"
+
+// Written against the API that Debian 12's libcamera 0.0.3 and the current releases share:
+// generateConfiguration() takes a std::vector of roles (a StreamRoles in 0.0.3, converted to a
+// Span<const StreamRole> later), ControlList::get() returns std::optional, FrameBuffer planes
+// carry a SharedFD, and the grey formats R16 and friends are not used (0.0.3 has R8, R10, R12).
+#if LIBCAMERA_VERSION_MAJOR == 0 && LIBCAMERA_VERSION_MINOR == 0 && LIBCAMERA_VERSION_PATCH < 3
+#error "moccd_hal_libcamera needs libcamera 0.0.3 or later"
+#endif
+
+namespace moccd {
+namespace hal {
+namespace lc = libcamera;
+
+namespace {
+
+constexpr std::uint64_t kNsPerMs = 1000000ull;
+
+std::uint64_t monotonic_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(t.tv_nsec);
+}
+
+// libcamera formats whose samples the V4L2 grey conversions read, deepest first. Raw Bayer
+// samples are taken as grey (a monochrome sensor reports R8/R10/R12; a Bayer sensor's raw values
+// are still its intensities); colour comes last, as luma.
+struct FormatMapping {
+  lc::PixelFormat format;
+  std::uint32_t v4l2;
+  const char* note;  // how the samples are read, for reports
+};
+const FormatMapping kFormats[] = {
+    {lc::formats::R12, V4L2_PIX_FMT_Y12, ""},
+    {lc::formats::R10, V4L2_PIX_FMT_Y10, ""},
+    {lc::formats::R10_CSI2P, V4L2_PIX_FMT_Y10P, ""},
+    {lc::formats::R8, V4L2_PIX_FMT_GREY, ""},
+    {lc::formats::SBGGR16, V4L2_PIX_FMT_Y16, " (raw Bayer as grey)"},
+    {lc::formats::SGBRG16, V4L2_PIX_FMT_Y16, " (raw Bayer as grey)"},
+    {lc::formats::SGRBG16, V4L2_PIX_FMT_Y16, " (raw Bayer as grey)"},
+    {lc::formats::SRGGB16, V4L2_PIX_FMT_Y16, " (raw Bayer as grey)"},
+    {lc::formats::SBGGR12, V4L2_PIX_FMT_Y12, " (raw Bayer as grey)"},
+    {lc::formats::SGBRG12, V4L2_PIX_FMT_Y12, " (raw Bayer as grey)"},
+    {lc::formats::SGRBG12, V4L2_PIX_FMT_Y12, " (raw Bayer as grey)"},
+    {lc::formats::SRGGB12, V4L2_PIX_FMT_Y12, " (raw Bayer as grey)"},
+    {lc::formats::SBGGR10, V4L2_PIX_FMT_Y10, " (raw Bayer as grey)"},
+    {lc::formats::SGBRG10, V4L2_PIX_FMT_Y10, " (raw Bayer as grey)"},
+    {lc::formats::SGRBG10, V4L2_PIX_FMT_Y10, " (raw Bayer as grey)"},
+    {lc::formats::SRGGB10, V4L2_PIX_FMT_Y10, " (raw Bayer as grey)"},
+    {lc::formats::SBGGR10_CSI2P, V4L2_PIX_FMT_Y10P, " (raw Bayer as grey)"},
+    {lc::formats::SGBRG10_CSI2P, V4L2_PIX_FMT_Y10P, " (raw Bayer as grey)"},
+    {lc::formats::SGRBG10_CSI2P, V4L2_PIX_FMT_Y10P, " (raw Bayer as grey)"},
+    {lc::formats::SRGGB10_CSI2P, V4L2_PIX_FMT_Y10P, " (raw Bayer as grey)"},
+    {lc::formats::SBGGR8, V4L2_PIX_FMT_GREY, " (raw Bayer as grey)"},
+    {lc::formats::SGBRG8, V4L2_PIX_FMT_GREY, " (raw Bayer as grey)"},
+    {lc::formats::SGRBG8, V4L2_PIX_FMT_GREY, " (raw Bayer as grey)"},
+    {lc::formats::SRGGB8, V4L2_PIX_FMT_GREY, " (raw Bayer as grey)"},
+    // Colour, as luma: all that libcamera's vimc pipeline offers. RGB888 is B, G, R in memory.
+    {lc::formats::RGB888, V4L2_PIX_FMT_BGR24, " (colour as luma)"},
+    {lc::formats::BGR888, V4L2_PIX_FMT_RGB24, " (colour as luma)"},
+};
+
+// A finished request waiting to be paired.
+struct Completed {
+  lc::Request* request = nullptr;
+  std::uint64_t arrival_ns = 0;
+};
+
+}  // namespace
+
+struct LibcameraCapture::Engine {
+  struct Mapping {
+    void* address = nullptr;
+    std::size_t length = 0;
+    const std::uint8_t* data = nullptr;
+  };
+  struct Camera {
+    std::shared_ptr<lc::Camera> camera;
+    std::unique_ptr<lc::CameraConfiguration> configuration;
+    std::unique_ptr<lc::FrameBufferAllocator> allocator;
+    lc::Stream* stream = nullptr;
+    std::vector<std::unique_ptr<lc::Request>> requests;
+    Mapping mappings[capacity::kMaxCaptureBuffers];
+    const GreyFormat* format = nullptr;
+    std::size_t stride = 0;
+    int width = 0;
+    int height = 0;
+    bool acquired = false;
+    bool running = false;
+    bool rate_set = false;
+    std::string id;
+    char description[96] = {};
+    // Guarded by Engine::mutex: filled on libcamera's thread, emptied by acquire().
+    Completed queue[capacity::kMaxCaptureBuffers];
+    int head = 0;
+    int count = 0;
+    bool disconnected = false;
+    // acquire()'s own.
+    bool lost = false;
+    bool stalled = false;
+    bool have_sequence = false;
+    std::uint32_t last_sequence = 0;
+    std::uint64_t last_frame_ns = 0;
+    std::uint32_t lost_frames = 0;
+  };
+
+  std::unique_ptr<lc::CameraManager> manager;
+  // The manager's list; every reference must be gone before the manager stops.
+  std::vector<std::shared_ptr<lc::Camera>> listed;
+  Camera cameras[capacity::kMaxCameras];
+  int count = 0;
+  std::mutex mutex;
+  std::condition_variable ready;
+
+  // libcamera's thread. Cancelled requests (stop()) are not frames.
+  void completed(lc::Request* request) {
+    if (request->status() == lc::Request::RequestCancelled) return;
+    const std::uint64_t c = request->cookie() >> 8;
+    if (c >= static_cast<std::uint64_t>(count)) return;
+    Camera& cam = cameras[c];
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      const int size = static_cast<int>(cam.requests.size());
+      if (cam.count < size) {
+        cam.queue[(cam.head + cam.count) % size] = Completed{request, monotonic_ns()};
+        ++cam.count;
+      }
+    }
+    ready.notify_all();
+  }
+};
+
+LibcameraCapture::LibcameraCapture(const LibcameraCaptureConfig& config) : config_(config) {
+  if (config_.camera_count < 1) config_.camera_count = 1;
+  if (config_.camera_count > capacity::kMaxCameras) config_.camera_count = capacity::kMaxCameras;
+}
+
+LibcameraCapture::~LibcameraCapture() { stop(); }
+
+const char* LibcameraCapture::stream_description(int camera) const {
+  return engine_ ? engine_->cameras[camera].description : "";
+}
+const char* LibcameraCapture::camera_id(int camera) const {
+  return engine_ ? engine_->cameras[camera].id.c_str() : "";
+}
+bool LibcameraCapture::frame_rate_set(int camera) const {
+  return engine_ && engine_->cameras[camera].rate_set;
+}
+
+Status LibcameraCapture::start() {
+  stop();
+  stats_ = CaptureStats{};
+  frame_index_ = 0;
+  engine_ = std::make_unique<Engine>();
+  Engine& e = *engine_;
+  e.manager = std::make_unique<lc::CameraManager>();
+  if (e.manager->start() < 0) {
+    error_.set("libcamera: the camera manager does not start");
+    engine_.reset();
+    return Status::kIoError;
+  }
+  e.listed = e.manager->cameras();
+  const std::vector<std::shared_ptr<lc::Camera>>& available = e.listed;
+  std::size_t next_unnamed = 0;
+  e.count = config_.camera_count;
+  int widths[capacity::kMaxCameras] = {};
+  int heights[capacity::kMaxCameras] = {};
+  for (int c = 0; c < e.count; ++c) {
+    Engine::Camera& cam = e.cameras[c];
+    if (config_.camera_ids[c][0] != '\0') {
+      cam.camera = e.manager->get(config_.camera_ids[c]);
+    } else if (next_unnamed < available.size()) {
+      cam.camera = available[next_unnamed++];
+    }
+    if (!cam.camera) {
+      error_.set("libcamera: camera %d (%s) not found among %zu", c,
+                 config_.camera_ids[c][0] != '\0' ? config_.camera_ids[c] : "any",
+                 available.size());
+      stop();
+      return Status::kDeviceLost;
+    }
+    cam.id = cam.camera->id();
+    if (cam.camera->acquire() < 0) {
+      error_.set("%s: cannot acquire the camera (in use?)", cam.id.c_str());
+      stop();
+      return Status::kIoError;
+    }
+    cam.acquired = true;
+    // Raw first (the sensor's own samples); pipelines without a raw stream offer a processed one.
+    std::vector<lc::StreamRole> roles{lc::StreamRole::Raw};
+    cam.configuration = cam.camera->generateConfiguration(roles);
+    if (!cam.configuration || cam.configuration->size() != 1) {
+      roles = {lc::StreamRole::VideoRecording};
+      cam.configuration = cam.camera->generateConfiguration(roles);
+    }
+    if (!cam.configuration || cam.configuration->size() != 1) {
+      error_.set("%s: no raw stream configuration", cam.id.c_str());
+      stop();
+      return Status::kUnsupported;
+    }
+    lc::StreamConfiguration& stream = cam.configuration->at(0);
+    const FormatMapping* chosen = nullptr;
+    const std::vector<lc::PixelFormat> offered = stream.formats().pixelformats();
+    for (const FormatMapping& m : kFormats) {
+      for (const lc::PixelFormat& f : offered) {
+        if (chosen == nullptr && f == m.format) chosen = &m;
+      }
+    }
+    if (chosen == nullptr) {
+      error_.set("%s: offers no grey or raw format this backend reads", cam.id.c_str());
+      stop();
+      return Status::kUnsupported;
+    }
+    stream.pixelFormat = chosen->format;
+    if (config_.width > 0 && config_.height > 0) {
+      stream.size = lc::Size(static_cast<unsigned>(config_.width),
+                             static_cast<unsigned>(config_.height));
+    }
+    stream.bufferCount = static_cast<unsigned>(config_.buffers_per_camera);
+    const lc::Size asked = stream.size;
+    if (cam.configuration->validate() == lc::CameraConfiguration::Invalid ||
+        stream.pixelFormat != chosen->format || stream.size != asked) {
+      error_.set("%s: refused %s %s, offers %s %s", cam.id.c_str(), chosen->format.toString().c_str(),
+                 asked.toString().c_str(), stream.pixelFormat.toString().c_str(),
+                 stream.size.toString().c_str());
+      stop();
+      return Status::kFormatError;
+    }
+    if (cam.camera->configure(cam.configuration.get()) < 0) {
+      error_.set("%s: configure failed", cam.id.c_str());
+      stop();
+      return Status::kFormatError;
+    }
+    cam.stream = stream.stream();
+    cam.format = find_grey_format(chosen->v4l2);
+    cam.stride = stream.stride;
+    cam.width = static_cast<int>(stream.size.width);
+    cam.height = static_cast<int>(stream.size.height);
+    std::snprintf(cam.description, sizeof cam.description, "%s %dx%d, %u bytes a line%s",
+                  chosen->format.toString().c_str(), cam.width, cam.height,
+                  static_cast<unsigned>(cam.stride), chosen->note);
+    if (cam.width > capacity::kMaxImageWidth || cam.height > capacity::kMaxImageHeight) {
+      error_.set("%s: %dx%d exceeds the image capacity", cam.id.c_str(), cam.width, cam.height);
+      stop();
+      return Status::kInvalidArgument;
+    }
+
+    cam.allocator = std::make_unique<lc::FrameBufferAllocator>(cam.camera);
+    if (cam.allocator->allocate(cam.stream) < 0) {
+      error_.set("%s: cannot allocate frame buffers", cam.id.c_str());
+      stop();
+      return Status::kIoError;
+    }
+    const auto& buffers = cam.allocator->buffers(cam.stream);
+    const std::size_t n = std::min<std::size_t>(buffers.size(), capacity::kMaxCaptureBuffers);
+    for (std::size_t i = 0; i < n; ++i) {
+      const lc::FrameBuffer::Plane& plane = buffers[i]->planes().front();
+      Engine::Mapping& m = cam.mappings[i];
+      m.length = static_cast<std::size_t>(plane.offset) + plane.length;
+      m.address = mmap(nullptr, m.length, PROT_READ, MAP_SHARED, plane.fd.get(), 0);
+      if (m.address == MAP_FAILED) {
+        m.address = nullptr;
+        error_.set("%s: cannot map frame buffer %zu: %s", cam.id.c_str(), i, std::strerror(errno));
+        stop();
+        return Status::kIoError;
+      }
+      m.data = static_cast<const std::uint8_t*>(m.address) + plane.offset;
+      std::unique_ptr<lc::Request> request =
+          cam.camera->createRequest((static_cast<std::uint64_t>(c) << 8) | i);
+      if (!request || request->addBuffer(cam.stream, buffers[i].get()) < 0) {
+        error_.set("%s: cannot create request %zu", cam.id.c_str(), i);
+        stop();
+        return Status::kIoError;
+      }
+      cam.requests.push_back(std::move(request));
+    }
+    widths[c] = cam.width;
+    heights[c] = cam.height;
+    cam.camera->requestCompleted.connect(engine_.get(), &Engine::completed);
+    Engine::Camera* self = &cam;
+    Engine* engine = engine_.get();
+    cam.camera->disconnected.connect(self, [engine, self]() {
+      {
+        std::lock_guard<std::mutex> lock(engine->mutex);
+        self->disconnected = true;
+      }
+      engine->ready.notify_all();
+    });
+  }
+
+  // Start every camera, then queue: free-running sensors start as close together as libcamera
+  // allows.
+  const std::uint64_t interval_ns = static_cast<std::uint64_t>(config_.interval_numerator) *
+                                    1000000000ull / std::max<std::uint32_t>(1, config_.interval_denominator);
+  for (int c = 0; c < e.count; ++c) {
+    Engine::Camera& cam = e.cameras[c];
+    lc::ControlList controls(cam.camera->controls());
+    if (config_.interval_numerator != 0 &&
+        cam.camera->controls().find(&lc::controls::FrameDurationLimits) !=
+            cam.camera->controls().end()) {
+      const std::int64_t us = static_cast<std::int64_t>(interval_ns / 1000u);
+      const std::array<std::int64_t, 2> limits{us, us};
+      controls.set(lc::controls::FrameDurationLimits, lc::Span<const std::int64_t, 2>(limits));
+      cam.rate_set = true;
+    }
+    if (cam.camera->start(&controls) < 0) {
+      error_.set("%s: cannot start", cam.id.c_str());
+      stop();
+      return Status::kIoError;
+    }
+    cam.running = true;
+    cam.last_frame_ns = monotonic_ns();
+  }
+  for (int c = 0; c < e.count; ++c) {
+    Engine::Camera& cam = e.cameras[c];
+    for (std::unique_ptr<lc::Request>& request : cam.requests) {
+      if (cam.camera->queueRequest(request.get()) < 0) {
+        error_.set("%s: cannot queue a request", cam.id.c_str());
+        stop();
+        return Status::kIoError;
+      }
+    }
+  }
+  const std::uint64_t interval = interval_ns != 0 ? interval_ns : 1000000000ull / 30;
+  rules_.mode = config_.pairing;
+  rules_.tolerance_ns = config_.tolerance_ns != 0 ? config_.tolerance_ns : interval / 2;
+  rules_.partner_timeout_ns =
+      config_.partner_timeout_ns != 0 ? config_.partner_timeout_ns : 2 * interval;
+  rules_.min_cameras = config_.min_cameras_per_set != 0 ? config_.min_cameras_per_set
+                                                        : (e.count > 1 ? 2 : 1);
+  const Status status = pool_.allocate(e.count, widths, heights, error_);
+  if (!ok(status)) {
+    stop();
+    return status;
+  }
+  e.listed.clear();
+  return Status::kOk;
+}
+
+void LibcameraCapture::stop() {
+  if (!engine_) return;
+  Engine& e = *engine_;
+  for (int c = 0; c < capacity::kMaxCameras; ++c) {
+    Engine::Camera& cam = e.cameras[c];
+    if (!cam.camera) continue;
+    if (cam.running) cam.camera->stop();  // completes what is queued as cancelled
+    cam.camera->requestCompleted.disconnect(engine_.get());
+    cam.camera->disconnected.disconnect(&cam);
+    cam.requests.clear();
+    for (Engine::Mapping& m : cam.mappings) {
+      if (m.address != nullptr) munmap(m.address, m.length);
+      m = Engine::Mapping{};
+    }
+    if (cam.allocator && cam.stream != nullptr) cam.allocator->free(cam.stream);
+    cam.allocator.reset();
+    if (cam.acquired) cam.camera->release();
+    cam.configuration.reset();
+    cam.camera.reset();
+  }
+  e.listed.clear();
+  if (e.manager) e.manager->stop();
+  engine_.reset();
+}
+
+void LibcameraCapture::release(const FrameSet* frames) { pool_.give_back(frames); }
+
+Status LibcameraCapture::acquire(const FrameSet** frames, int timeout_ms) {
+  if (frames == nullptr || !engine_) {
+    error_.set("libcamera: acquire %s", engine_ ? "without an output" : "before start");
+    return Status::kInvalidArgument;
+  }
+  *frames = nullptr;
+  Engine& e = *engine_;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  const std::uint64_t limit = static_cast<std::uint64_t>(config_.camera_timeout_ms) * kNsPerMs;
+  Completed taken[capacity::kMaxCameras];
+  unsigned mask = 0;
+  bool deliver = false;
+  {
+    std::unique_lock<std::mutex> lock(e.mutex);
+    for (;;) {
+      const std::uint64_t now = monotonic_ns();
+      for (int c = 0; c < e.count; ++c) {
+        Engine::Camera& cam = e.cameras[c];
+        if (cam.disconnected && !cam.lost) {
+          cam.lost = true;
+          ++stats_.errors;
+          error_.set("%s: camera disconnected", cam.id.c_str());
+          return Status::kDeviceLost;
+        }
+        if (!cam.lost && !cam.stalled && cam.count == 0 && now - cam.last_frame_ns > limit) {
+          cam.stalled = true;
+          ++stats_.errors;
+          error_.set("%s: no frame for %d ms", cam.id.c_str(), config_.camera_timeout_ms);
+          return Status::kTimeout;
+        }
+      }
+      PairingHead heads[capacity::kMaxCameras];
+      for (int c = 0; c < e.count; ++c) {
+        const Engine::Camera& cam = e.cameras[c];
+        heads[c].expected = !cam.lost && !cam.stalled;
+        heads[c].has_frame = cam.count > 0;
+        heads[c].queue_full = cam.count >= static_cast<int>(cam.requests.size()) - 1;
+        if (!heads[c].has_frame) continue;
+        const Completed& done = cam.queue[cam.head];
+        const lc::FrameBuffer* buffer = done.request->findBuffer(cam.stream);
+        const std::optional<std::int64_t> sensor =
+            done.request->metadata().get(lc::controls::SensorTimestamp);
+        heads[c].timestamp_ns = sensor ? static_cast<std::uint64_t>(*sensor)
+                                       : buffer->metadata().timestamp;
+        heads[c].sequence = buffer->metadata().sequence;
+        heads[c].arrival_ns = done.arrival_ns;
+      }
+      const PairingDecision decision = decide_pairing(heads, e.count, rules_, now);
+      if (decision.kind != PairingDecision::kWait) {
+        mask = decision.camera_mask;
+        deliver = decision.kind == PairingDecision::kDeliver;
+        for (int c = 0; c < e.count; ++c) {
+          if ((mask & (1u << c)) == 0) continue;
+          Engine::Camera& cam = e.cameras[c];
+          taken[c] = cam.queue[cam.head];
+          cam.head = (cam.head + 1) % static_cast<int>(cam.requests.size());
+          --cam.count;
+        }
+        break;
+      }
+      auto wake = deadline;
+      if (decision.anchor >= 0 && decision.wait_until_ns > now) {
+        const auto pairing = std::chrono::steady_clock::now() +
+                             std::chrono::nanoseconds(decision.wait_until_ns - now);
+        if (pairing < wake) wake = pairing;
+      }
+      if (std::chrono::steady_clock::now() >= deadline) {
+        error_.set("libcamera: no frame set within %d ms", timeout_ms);
+        return Status::kTimeout;
+      }
+      e.ready.wait_until(lock, wake);
+    }
+  }
+
+  // Outside the lock: convert the taken frames, then hand their requests back to libcamera.
+  FrameSet* set = deliver ? pool_.borrow() : nullptr;
+  std::uint64_t earliest = 0;
+  std::uint64_t latest = 0;
+  bool any = false;
+  for (int c = 0; c < e.count; ++c) {
+    if (set != nullptr) set->cameras[c].present = false;
+    if ((mask & (1u << c)) == 0) continue;
+    Engine::Camera& cam = e.cameras[c];
+    lc::Request* request = taken[c].request;
+    const lc::FrameBuffer* buffer = request->findBuffer(cam.stream);
+    const lc::FrameMetadata& meta = buffer->metadata();
+    std::uint32_t gap = cam.have_sequence ? meta.sequence - cam.last_sequence - 1u : 0u;
+    cam.have_sequence = true;
+    cam.last_sequence = meta.sequence;
+    cam.last_frame_ns = taken[c].arrival_ns;
+    cam.stalled = false;
+    stats_.frames_dropped += gap;
+    const std::optional<std::int64_t> sensor = request->metadata().get(lc::controls::SensorTimestamp);
+    const std::uint64_t stamp = sensor ? static_cast<std::uint64_t>(*sensor) : meta.timestamp;
+    const std::size_t index = request->cookie() & 0xff;
+    bool used = false;
+    if (set != nullptr && meta.status == lc::FrameMetadata::FrameSuccess) {
+      ImageBuffer image = pool_.buffer(set, c);
+      const std::size_t bytes = meta.planes().empty() ? 0 : meta.planes()[0].bytesused;
+      if (convert_grey(*cam.format, cam.mappings[index].data, bytes, cam.stride, image)) {
+        CameraFrame& f = set->cameras[c];
+        f.present = true;
+        f.image.max_value = image.max_value;
+        f.timestamp_ns = stamp;
+        f.sequence = meta.sequence;
+        f.dropped_before = cam.lost_frames + gap;
+        cam.lost_frames = 0;
+        earliest = any && earliest < stamp ? earliest : stamp;
+        latest = any && latest > stamp ? latest : stamp;
+        any = true;
+        used = true;
+      }
+    }
+    if (!used) {
+      cam.lost_frames += gap + 1;
+      if (!deliver) {
+        ++stats_.unpaired_frames;
+      } else {
+        ++stats_.frames_dropped;  // pool full, a failed frame or a short buffer
+      }
+    }
+    request->reuse(lc::Request::ReuseBuffers);
+    if (cam.camera->queueRequest(request) < 0 && !cam.lost) {
+      cam.lost = true;
+      ++stats_.errors;
+      error_.set("%s: cannot queue a request", cam.id.c_str());
+      if (set != nullptr) pool_.give_back(set);
+      return Status::kIoError;
+    }
+  }
+  if (set == nullptr || !any) {
+    if (set != nullptr) pool_.give_back(set);
+    // Nothing to hand out from this decision; the caller's wait goes on in a new call.
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    return left.count() > 0 ? acquire(frames, static_cast<int>(left.count())) : Status::kTimeout;
+  }
+  set->frame_index = frame_index_++;
+  set->timestamp_ns = earliest;
+  set->skew_ns = static_cast<std::int64_t>(latest - earliest);
+  ++stats_.sets_delivered;
+  if (set->present_count() < e.count) ++stats_.incomplete_sets;
+  *frames = set;
+  return Status::kOk;
+}
+
+}  // namespace hal
+}  // namespace moccd

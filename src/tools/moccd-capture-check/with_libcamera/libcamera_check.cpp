@@ -1,0 +1,93 @@
+#include "libcamera_check.hpp"
+
+#include <time.h>
+
+#include <cstdint>
+#include <cstdio>
+
+#include "../check_log.hpp"
+#include "libcamera/libcamera_capture.hpp"
+
+namespace moccd {
+namespace tools {
+namespace {
+
+std::uint64_t monotonic_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(t.tv_nsec);
+}
+
+}  // namespace
+
+int run_libcamera_check(const char* label, int sets) {
+  CheckLog log;
+  hal::LibcameraCaptureConfig config;
+  config.camera_count = 1;  // vimc gives libcamera 0.0.3 one camera
+  // libcamera 0.0.3's vimc pipeline wants multiples of 6 (its scaler triples the sensor's size).
+  config.width = 600;
+  config.height = 480;
+  config.camera_timeout_ms = 3000;
+  hal::LibcameraCapture capture(config);
+  const std::uint64_t t_start = monotonic_ns();
+  Status status = capture.start();
+  if (!ok(status)) {
+    std::printf("MOCCD_VM_RESULT %s FAIL start: %s: %s\n", label, status_name(status),
+                capture.last_error().c_str());
+    return 1;
+  }
+  const double start_ms = static_cast<double>(monotonic_ns() - t_start) / 1e6;
+  std::printf("libcamera camera 0: %s: %s, frame rate %s\n", capture.camera_id(0),
+              capture.stream_description(0), capture.frame_rate_set(0) ? "set" : "not settable");
+  int got = 0;
+  std::uint64_t last_stamp = 0;
+  std::uint32_t last_sequence = 0;
+  const std::uint64_t t0 = monotonic_ns();
+  for (int attempt = 0; attempt < 3 * sets && got < sets; ++attempt) {
+    const hal::FrameSet* set = nullptr;
+    status = capture.acquire(&set, 3000);
+    if (!log.expect(status == Status::kOk, "acquire: %s: %s", status_name(status),
+                    capture.last_error().c_str())) {
+      continue;
+    }
+    const hal::CameraFrame& f = set->cameras[0];
+    if (log.expect(f.present, "set %d: camera absent", got)) {
+      const std::uint64_t now = monotonic_ns();
+      log.expect(f.timestamp_ns <= now && now - f.timestamp_ns < 2000000000ull,
+                 "SensorTimestamp %llu not within 2 s before now %llu",
+                 static_cast<unsigned long long>(f.timestamp_ns), static_cast<unsigned long long>(now));
+      if (got > 0) {
+        log.expect(f.timestamp_ns > last_stamp, "timestamps not increasing");
+        log.expect(f.sequence > last_sequence, "sequence %u after %u", f.sequence, last_sequence);
+      }
+      last_stamp = f.timestamp_ns;
+      last_sequence = f.sequence;
+      std::uint16_t lo = 0xffff, hi = 0;
+      for (int y = 0; y < f.image.height; ++y) {
+        for (int x = 0; x < f.image.width; ++x) {
+          const std::uint16_t v = f.image.at(x, y);
+          lo = v < lo ? v : lo;
+          hi = v > hi ? v : hi;
+        }
+      }
+      log.expect(hi > lo, "image is flat (%u)", hi);
+      log.expect(hi <= f.image.max_value, "sample %u above max %u", hi, f.image.max_value);
+      log.expect(f.image.width == 600 && f.image.height == 480, "image %dx%d", f.image.width,
+                 f.image.height);
+    }
+    capture.release(set);
+    ++got;
+  }
+  const double seconds = static_cast<double>(monotonic_ns() - t0) / 1e9;
+  log.expect(got == sets, "%d of %d sets", got, sets);
+  capture.stop();
+  const hal::CaptureStats stats = capture.stats();
+  std::printf("MOCCD_VM_RESULT %s %s start_ms=%.1f sets=%d rate=%.1f/s dropped=%llu%s%s\n", label,
+              log.failures() == 0 ? "PASS" : "FAIL", start_ms, got, got / seconds,
+              static_cast<unsigned long long>(stats.frames_dropped),
+              log.failures() == 0 ? "" : " first_failure=", log.first());
+  return log.failures() == 0 ? 0 : 1;
+}
+
+}  // namespace tools
+}  // namespace moccd
