@@ -179,9 +179,9 @@ TEST(Contour, NormalsPointOutOfTheSilhouette) {
   const double straight = normal_agreement(0.25, 17, &checked);
   CHECK(checked > 4000);
   CHECK_TEXT(straight > 0.99, StringFromFormat("%.4f of %d", straight, checked).asCharString());
-  // Wrist bent by up to about 60 degrees: on the inner side of a strong bend the model's outline
-  // folds (the hand's r4 point falls behind the forearm's r3 point), a small loop in which the
-  // curve runs backwards; there the normals face the loop's inside. Documented in contour.hpp;
+  // Wrist bent by up to about 60 degrees: where hand and forearm overlap in the image the
+  // outline crosses itself near the wrist, a small loop in which the curve runs backwards; there
+  // the normals face the loop's inside. Documented in contour.hpp;
   // measured 0.9710 with this seed.
   const double bent = normal_agreement(0.8, 18, &checked);
   CHECK_TEXT(bent > 0.95, StringFromFormat("%.4f of %d", bent, checked).asCharString());
