@@ -128,9 +128,9 @@ void section_radii(const PhiT<T>& phi, T radii[capacity::kSections]) {
 // The paper cuts the model with the plane spanned by the camera-to-wrist vector v and the forearm
 // direction. Taken literally that plane contains the camera centre, so all of it projects onto a
 // single image line (the projected axis) and offsets within it have no width in the image. What
-// the paper's Fig. 4 shows, and what gives the silhouette, is the offset along that plane's
-// normal: e = v x axis / |v x axis|, perpendicular to both the line of sight and the axis (the
-// silhouette direction of a cylinder seen from afar). So each section contributes
+// gives the silhouette is the offset along that plane's normal: e = v x axis / |v x axis|,
+// perpendicular to both the line of sight and the axis (the silhouette direction of a cylinder
+// seen from afar; tests/geometry/test_silhouette.cpp measures how close this comes). So each section contributes
 // centre +/- r e, the cut of the model by the plane through the axis perpendicular to the paper's.
 //
 // One line of sight, v = p2 - camera_center, serves every section, as in the paper. Forearm
