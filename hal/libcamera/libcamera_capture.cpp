@@ -398,133 +398,138 @@ Status LibcameraCapture::acquire(const FrameSet** frames, int timeout_ms) {
   Engine& e = *engine_;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   const std::uint64_t limit = static_cast<std::uint64_t>(config_.camera_timeout_ms) * kNsPerMs;
-  Completed taken[capacity::kMaxCameras];
-  unsigned mask = 0;
-  bool deliver = false;
-  {
-    std::unique_lock<std::mutex> lock(e.mutex);
-    for (;;) {
-      const std::uint64_t now = monotonic_ns();
-      for (int c = 0; c < e.count; ++c) {
-        Engine::Camera& cam = e.cameras[c];
-        if (cam.disconnected && !cam.lost) {
-          cam.lost = true;
-          ++stats_.errors;
-          error_.set("%s: camera disconnected", cam.id.c_str());
-          return Status::kDeviceLost;
-        }
-        if (!cam.lost && !cam.stalled && cam.count == 0 && now - cam.last_frame_ns > limit) {
-          cam.stalled = true;
-          ++stats_.errors;
-          error_.set("%s: no frame for %d ms", cam.id.c_str(), config_.camera_timeout_ms);
-          return Status::kTimeout;
-        }
-      }
-      PairingHead heads[capacity::kMaxCameras];
-      for (int c = 0; c < e.count; ++c) {
-        const Engine::Camera& cam = e.cameras[c];
-        heads[c].expected = !cam.lost && !cam.stalled;
-        heads[c].has_frame = cam.count > 0;
-        heads[c].queue_full = cam.count >= static_cast<int>(cam.requests.size()) - 1;
-        if (!heads[c].has_frame) continue;
-        const Completed& done = cam.queue[cam.head];
-        const lc::FrameBuffer* buffer = done.request->findBuffer(cam.stream);
-        const std::optional<std::int64_t> sensor =
-            done.request->metadata().get(lc::controls::SensorTimestamp);
-        heads[c].timestamp_ns = sensor ? static_cast<std::uint64_t>(*sensor)
-                                       : buffer->metadata().timestamp;
-        heads[c].sequence = buffer->metadata().sequence;
-        heads[c].arrival_ns = done.arrival_ns;
-      }
-      const PairingDecision decision = decide_pairing(heads, e.count, rules_, now);
-      if (decision.kind != PairingDecision::kWait) {
-        mask = decision.camera_mask;
-        deliver = decision.kind == PairingDecision::kDeliver;
-        for (int c = 0; c < e.count; ++c) {
-          if ((mask & (1u << c)) == 0) continue;
-          Engine::Camera& cam = e.cameras[c];
-          taken[c] = cam.queue[cam.head];
-          cam.head = (cam.head + 1) % static_cast<int>(cam.requests.size());
-          --cam.count;
-        }
-        break;
-      }
-      auto wake = deadline;
-      if (decision.anchor >= 0 && decision.wait_until_ns > now) {
-        const auto pairing = std::chrono::steady_clock::now() +
-                             std::chrono::nanoseconds(decision.wait_until_ns - now);
-        if (pairing < wake) wake = pairing;
-      }
-      if (std::chrono::steady_clock::now() >= deadline) {
-        error_.set("libcamera: no frame set within %d ms", timeout_ms);
-        return Status::kTimeout;
-      }
-      e.ready.wait_until(lock, wake);
-    }
-  }
-
-  // Outside the lock: convert the taken frames, then hand their requests back to libcamera.
-  FrameSet* set = deliver ? pool_.borrow() : nullptr;
+  FrameSet* set = nullptr;
   std::uint64_t earliest = 0;
   std::uint64_t latest = 0;
-  bool any = false;
-  for (int c = 0; c < e.count; ++c) {
-    if (set != nullptr) set->cameras[c].present = false;
-    if ((mask & (1u << c)) == 0) continue;
-    Engine::Camera& cam = e.cameras[c];
-    lc::Request* request = taken[c].request;
-    const lc::FrameBuffer* buffer = request->findBuffer(cam.stream);
-    const lc::FrameMetadata& meta = buffer->metadata();
-    std::uint32_t gap = cam.have_sequence ? meta.sequence - cam.last_sequence - 1u : 0u;
-    cam.have_sequence = true;
-    cam.last_sequence = meta.sequence;
-    cam.last_frame_ns = taken[c].arrival_ns;
-    cam.stalled = false;
-    stats_.frames_dropped += gap;
-    const std::optional<std::int64_t> sensor = request->metadata().get(lc::controls::SensorTimestamp);
-    const std::uint64_t stamp = sensor ? static_cast<std::uint64_t>(*sensor) : meta.timestamp;
-    const std::size_t index = request->cookie() & 0xff;
-    bool used = false;
-    if (set != nullptr && meta.status == lc::FrameMetadata::FrameSuccess) {
-      ImageBuffer image = pool_.buffer(set, c);
-      const std::size_t bytes = meta.planes().empty() ? 0 : meta.planes()[0].bytesused;
-      if (convert_grey(*cam.format, cam.mappings[index].data, bytes, cam.stride, image)) {
-        CameraFrame& f = set->cameras[c];
-        f.present = true;
-        f.image.max_value = image.max_value;
-        f.timestamp_ns = stamp;
-        f.sequence = meta.sequence;
-        f.dropped_before = cam.lost_frames + gap;
-        cam.lost_frames = 0;
-        earliest = any && earliest < stamp ? earliest : stamp;
-        latest = any && latest > stamp ? latest : stamp;
-        any = true;
-        used = true;
+  for (;;) {
+    Completed taken[capacity::kMaxCameras];
+    unsigned mask = 0;
+    bool deliver = false;
+    {
+      std::unique_lock<std::mutex> lock(e.mutex);
+      for (;;) {
+        const std::uint64_t now = monotonic_ns();
+        for (int c = 0; c < e.count; ++c) {
+          Engine::Camera& cam = e.cameras[c];
+          if (cam.disconnected && !cam.lost) {
+            cam.lost = true;
+            ++stats_.errors;
+            error_.set("%s: camera disconnected", cam.id.c_str());
+            return Status::kDeviceLost;
+          }
+          if (!cam.lost && !cam.stalled && cam.count == 0 && now - cam.last_frame_ns > limit) {
+            cam.stalled = true;
+            ++stats_.errors;
+            error_.set("%s: no frame for %d ms", cam.id.c_str(), config_.camera_timeout_ms);
+            return Status::kTimeout;
+          }
+        }
+        PairingHead heads[capacity::kMaxCameras];
+        for (int c = 0; c < e.count; ++c) {
+          const Engine::Camera& cam = e.cameras[c];
+          heads[c].expected = !cam.lost && !cam.stalled;
+          heads[c].has_frame = cam.count > 0;
+          heads[c].queue_full = cam.count >= static_cast<int>(cam.requests.size()) - 1;
+          if (!heads[c].has_frame) continue;
+          const Completed& done = cam.queue[cam.head];
+          const lc::FrameBuffer* buffer = done.request->findBuffer(cam.stream);
+          const std::optional<std::int64_t> sensor =
+              done.request->metadata().get(lc::controls::SensorTimestamp);
+          heads[c].timestamp_ns = sensor ? static_cast<std::uint64_t>(*sensor)
+                                         : buffer->metadata().timestamp;
+          heads[c].sequence = buffer->metadata().sequence;
+          heads[c].arrival_ns = done.arrival_ns;
+        }
+        const PairingDecision decision = decide_pairing(heads, e.count, rules_, now);
+        if (decision.kind != PairingDecision::kWait) {
+          mask = decision.camera_mask;
+          deliver = decision.kind == PairingDecision::kDeliver;
+          for (int c = 0; c < e.count; ++c) {
+            if ((mask & (1u << c)) == 0) continue;
+            Engine::Camera& cam = e.cameras[c];
+            taken[c] = cam.queue[cam.head];
+            cam.head = (cam.head + 1) % static_cast<int>(cam.requests.size());
+            --cam.count;
+          }
+          break;
+        }
+        auto wake = deadline;
+        if (decision.anchor >= 0 && decision.wait_until_ns > now) {
+          const auto pairing = std::chrono::steady_clock::now() +
+                               std::chrono::nanoseconds(decision.wait_until_ns - now);
+          if (pairing < wake) wake = pairing;
+        }
+        if (std::chrono::steady_clock::now() >= deadline) {
+          error_.set("libcamera: no frame set within %d ms", timeout_ms);
+          return Status::kTimeout;
+        }
+        e.ready.wait_until(lock, wake);
       }
     }
-    if (!used) {
-      cam.lost_frames += gap + 1;
-      if (!deliver) {
-        ++stats_.unpaired_frames;
-      } else {
-        ++stats_.frames_dropped;  // pool full, a failed frame or a short buffer
+
+    // Outside the lock: convert the taken frames, then hand their requests back to libcamera.
+    set = deliver ? pool_.borrow() : nullptr;
+    earliest = 0;
+    latest = 0;
+    bool any = false;
+    bool requeue_failed = false;
+    for (int c = 0; c < e.count; ++c) {
+      if (set != nullptr) set->cameras[c].present = false;
+      if ((mask & (1u << c)) == 0) continue;
+      Engine::Camera& cam = e.cameras[c];
+      lc::Request* request = taken[c].request;
+      const lc::FrameBuffer* buffer = request->findBuffer(cam.stream);
+      const lc::FrameMetadata& meta = buffer->metadata();
+      std::uint32_t gap = cam.have_sequence ? meta.sequence - cam.last_sequence - 1u : 0u;
+      cam.have_sequence = true;
+      cam.last_sequence = meta.sequence;
+      cam.last_frame_ns = taken[c].arrival_ns;
+      cam.stalled = false;
+      stats_.frames_dropped += gap;
+      const std::optional<std::int64_t> sensor = request->metadata().get(lc::controls::SensorTimestamp);
+      const std::uint64_t stamp = sensor ? static_cast<std::uint64_t>(*sensor) : meta.timestamp;
+      const std::size_t index = request->cookie() & 0xff;
+      bool used = false;
+      if (set != nullptr && meta.status == lc::FrameMetadata::FrameSuccess) {
+        ImageBuffer image = pool_.buffer(set, c);
+        const std::size_t bytes = meta.planes().empty() ? 0 : meta.planes()[0].bytesused;
+        if (convert_grey(*cam.format, cam.mappings[index].data, bytes, cam.stride, image)) {
+          CameraFrame& f = set->cameras[c];
+          f.present = true;
+          f.image.max_value = image.max_value;
+          f.timestamp_ns = stamp;
+          f.sequence = meta.sequence;
+          f.dropped_before = cam.lost_frames + gap;
+          cam.lost_frames = 0;
+          earliest = any && earliest < stamp ? earliest : stamp;
+          latest = any && latest > stamp ? latest : stamp;
+          any = true;
+          used = true;
+        }
+      }
+      if (!used) {
+        cam.lost_frames += gap + 1;
+        if (!deliver) {
+          ++stats_.unpaired_frames;
+        } else {
+          ++stats_.frames_dropped;  // pool full, a failed frame or a short buffer
+        }
+      }
+      request->reuse(lc::Request::ReuseBuffers);
+      if (cam.camera->queueRequest(request) < 0 && !cam.lost) {
+        cam.lost = true;
+        ++stats_.errors;
+        error_.set("%s: cannot queue a request", cam.id.c_str());
+        requeue_failed = true;  // the other cameras' requests still go back
       }
     }
-    request->reuse(lc::Request::ReuseBuffers);
-    if (cam.camera->queueRequest(request) < 0 && !cam.lost) {
-      cam.lost = true;
-      ++stats_.errors;
-      error_.set("%s: cannot queue a request", cam.id.c_str());
+    if (requeue_failed) {
       if (set != nullptr) pool_.give_back(set);
       return Status::kIoError;
     }
-  }
-  if (set == nullptr || !any) {
+    if (set != nullptr && any) break;
+    // Nothing to hand out from this decision (unpaired, or the pool full): wait on.
     if (set != nullptr) pool_.give_back(set);
-    // Nothing to hand out from this decision; the caller's wait goes on in a new call.
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        deadline - std::chrono::steady_clock::now());
-    return left.count() > 0 ? acquire(frames, static_cast<int>(left.count())) : Status::kTimeout;
   }
   set->frame_index = frame_index_++;
   set->timestamp_ns = earliest;

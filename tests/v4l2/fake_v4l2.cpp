@@ -31,6 +31,7 @@ int FakeV4l2::add_device(const FakeDeviceSpec& spec) {
   d.storage.assign(d.buffer_size * capacity::kMaxCaptureBuffers, 0);
   d.frame_bytes.reserve(d.buffer_size);
   devices_.push_back(std::move(d));
+  calls_.reserve(4096);
   return static_cast<int>(devices_.size()) - 1;
 }
 
@@ -267,6 +268,9 @@ int FakeV4l2::ioctl(int fd, unsigned long request, void* argument) {
     return -1;
   }
   Device& d = *found;
+  if (calls_.size() < calls_.capacity()) {
+    calls_.push_back(Call{static_cast<int>(found - devices_.data()), request});
+  }
   if (!d.connected) {
     errno = ENODEV;
     return -1;

@@ -47,6 +47,13 @@ class FakeV4l2 final : public hal::V4l2System {
   void stall(int device, bool stalled);    // produces nothing while stalled
   void set_timestamp_flags(int device, std::uint32_t flags);
 
+  // Every ioctl in order: (device, request). Reserved when a device is added; tests read it.
+  struct Call {
+    int device;
+    unsigned long request;
+  };
+  const std::vector<Call>& calls() const { return calls_; }
+
   std::uint64_t now() const { return now_; }
   void advance_to(std::uint64_t t) { now_ = t; }
   int open_count(int device) const { return devices_[static_cast<std::size_t>(device)].opens; }
@@ -108,6 +115,7 @@ class FakeV4l2 final : public hal::V4l2System {
   bool next_event(std::uint64_t& when) const;
 
   std::vector<Device> devices_;
+  std::vector<Call> calls_;
   std::uint64_t now_ = 1000000000ull;  // 1 s: keeps end-of-frame subtractions positive
   int next_fd_ = 100;
 };

@@ -2,6 +2,7 @@
 // streaming, conversion, timestamps, pairing, drops, faults, reopening, and no heap after start.
 #include <linux/videodev2.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -77,6 +78,28 @@ TEST(V4l2Capture, NegotiatesTheDeepestGreyFormatSizeAndRate) {
   capture.stop();
   LONGS_EQUAL(0, fake.mapped_buffers());
   CHECK_FALSE(fake.streaming(0));
+}
+
+TEST(V4l2Capture, StreamingStartsOnlyOnceEveryCameraIsReady) {
+  add_three();
+  V4l2Capture capture(config_for(3), fake);
+  LONGS_EQUAL(static_cast<int>(Status::kOk), static_cast<int>(capture.start()));
+  // Free-running sensors start in step: the three STREAMONs follow every camera's setup.
+  const auto& calls = fake.calls();
+  std::size_t first_streamon = calls.size();
+  std::size_t last_setup = 0;
+  int streamons = 0;
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    if (calls[i].request == VIDIOC_STREAMON) {
+      first_streamon = std::min(first_streamon, i);
+      ++streamons;
+    } else if (calls[i].request == VIDIOC_QBUF || calls[i].request == VIDIOC_S_FMT) {
+      last_setup = i;
+    }
+  }
+  LONGS_EQUAL(3, streamons);
+  CHECK(last_setup < first_streamon);
+  LONGS_EQUAL(3, static_cast<long>(calls.size() - first_streamon));
 }
 
 TEST(V4l2Capture, ARefusedFormatSizeOrRateNamesTheDevice) {
