@@ -49,7 +49,8 @@ class LimbContour {
   // coincident control points) never produces NaN silently: it sets out.status and returns it.
   // kMissing when a control point lies beyond the camera's valid radius (the limb leaves the field
   // the calibration describes) or when no sample falls inside the image. Samples outside the
-  // image are marked invalid, not dropped.
+  // image are marked invalid, not dropped. kInvalidArgument for a non-finite phi, an
+  // uninitialised camera, or before configure().
   //
   // Sample k sits at arc length s_k = S k / (K - 1) of the curve's total chord length S, both ends
   // included. Its Jacobian holds the relative position s_k / S fixed: as phi moves, the samples

@@ -50,7 +50,7 @@ Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour&
   out.sample_count = 0;
   out.length_px = 0;
   if (samples_ < kMinSamples) return out.status = Status::kInvalidArgument;  // not configured
-  if (!phi.allFinite()) return out.status = Status::kInvalidArgument;
+  if (!phi.allFinite() || !camera.initialised()) return out.status = Status::kInvalidArgument;
 
   PhiT<D> seeded;
   for (int i = 0; i < kPhiDim; ++i) seeded(i) = D::variable(phi(i), i);

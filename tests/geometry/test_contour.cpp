@@ -279,6 +279,9 @@ TEST(Contour, DegenerateGeometryReturnsAStatus) {
   Phi nan_phi = along_x;
   nan_phi(kAlpha2) = std::nan("");
   CHECK(contour.compute(nan_phi, downward_camera(Vec3(0.27, 0, 1)), out) == Status::kInvalidArgument);
+  CHECK(contour.compute(along_x, Camera(), out) == Status::kInvalidArgument);
+  CHECK(LimbContour().compute(along_x, downward_camera(Vec3(0.27, 0, 1)), out) == Status::kInvalidArgument);
+  LONGS_EQUAL(0, out.sample_count);
   // Nearly pointing at the camera (0.001 degrees off the line of sight), still caught.
   const Real tilt = kPi / 2 - 1.7e-5;
   const Phi nearly = make_phi(Vec3(0, 0, 0), tilt, 0, tilt, 0, 0.05, 0.04);
