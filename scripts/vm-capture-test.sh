@@ -57,6 +57,32 @@ if [ ${#need[@]} -gt 0 ]; then
     fail "cannot install ${need[*]} from the apt archive"
 fi
 
+# vimc, built out of tree from the source package with the image's headers, cached per version.
+# The build (mostly decompressing the source tarball) runs in the background while the kernel
+# image is fetched and unpacked.
+vimc_ko=""
+vimc_job=""
+if [ $with_libcamera -eq 1 ]; then
+  source_version=$(dpkg-query -W -f='${Version}' linux-source-6.1)
+  headers_version=$(dpkg-query -W -f='${Version}' "linux-headers-$kver")
+  [ "$source_version" = "$headers_version" ] ||
+    fail "linux-source-6.1 $source_version does not match linux-headers-$kver $headers_version"
+  vdir="$work/vimc-$kver-$source_version"
+  vimc_ko="$vdir/vimc.ko"
+  if [ ! -f "$vimc_ko" ]; then
+    say "building vimc from linux-source-6.1 $source_version"
+    rm -rf "$vdir" && mkdir -p "$vdir/src"
+    (
+      tar -xJf /usr/src/linux-source-6.1.tar.xz -C "$vdir/src" --strip-components=5 \
+        --wildcards 'linux-source-6.1/drivers/media/test-drivers/vimc/*' &&
+        make -s -C "/usr/src/linux-headers-$kver" M="$vdir/src" CONFIG_VIDEO_VIMC=m modules \
+          -j "$(nproc)" && cp "$vdir/src/vimc.ko" "$vimc_ko"
+    ) > "$vdir/build.log" 2>&1 &
+    vimc_job=$!
+    trap '[ -z "$vimc_job" ] || kill "$vimc_job" 2> /dev/null || true' EXIT
+  fi
+fi
+
 # The kernel image package, unpacked (not installed: no bootloader or initramfs hooks run).
 kdir="$work/kernel-$kver"
 if [ ! -f "$kdir/.unpacked" ]; then
@@ -79,27 +105,11 @@ if [ ! -x "$checker" ]; then
 fi
 [ -x "$checker" ] || fail "no checker binary at $checker"
 
-# vimc, built out of tree from the source package with the image's headers, cached per version.
-vimc_ko=""
-if [ $with_libcamera -eq 1 ]; then
-  source_version=$(dpkg-query -W -f='${Version}' linux-source-6.1)
-  headers_version=$(dpkg-query -W -f='${Version}' "linux-headers-$kver")
-  [ "$source_version" = "$headers_version" ] ||
-    fail "linux-source-6.1 $source_version does not match linux-headers-$kver $headers_version"
-  vdir="$work/vimc-$kver-$source_version"
-  vimc_ko="$vdir/vimc.ko"
-  if [ ! -f "$vimc_ko" ]; then
-    say "building vimc from linux-source-6.1 $source_version"
-    rm -rf "$vdir" && mkdir -p "$vdir/src"
-    tar -xJf /usr/src/linux-source-6.1.tar.xz -C "$vdir/src" --strip-components=5 \
-      --wildcards 'linux-source-6.1/drivers/media/test-drivers/vimc/*' ||
-      fail "cannot extract vimc from /usr/src/linux-source-6.1.tar.xz"
-    make -s -C "/usr/src/linux-headers-$kver" M="$vdir/src" CONFIG_VIDEO_VIMC=m modules \
-      -j "$(nproc)" > "$vdir/build.log" 2>&1 || { cat "$vdir/build.log"; fail "vimc does not build"; }
-    cp "$vdir/src/vimc.ko" "$vimc_ko"
-  fi
-  grep -aq "vermagic=$kver " "$vimc_ko" || fail "vimc.ko was not built for $kver"
+if [ -n "$vimc_job" ]; then
+  wait "$vimc_job" || { cat "$vdir/build.log"; vimc_job=""; fail "vimc does not build"; }
+  vimc_job=""
 fi
+[ -z "$vimc_ko" ] || grep -aq "vermagic=$kver " "$vimc_ko" || fail "vimc.ko was not built for $kver"
 
 # Modules in load order: the package has no modules.dep, so follow each module's depends= field.
 declare -A module_path=() loaded=()
