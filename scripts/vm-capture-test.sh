@@ -212,7 +212,7 @@ timeout --kill-after=5 240 qemu-system-x86_64 -m 512 -smp 1 -nographic -no-reboo
 qemu_status=$?
 set -e
 finished=$(date +%s)
-tr -d '\r' < "$log" | grep -E '^(camera |libcamera |unplug |fatal |check failed|MOCCD_VM_)' || true
+tr -d '\r' < "$log" | grep -E '^(camera |libcamera |refused |unplug |fatal |check failed|MOCCD_VM_)' || true
 
 status=0
 [ $qemu_status -eq 0 ] || { say "qemu exited with $qemu_status"; status=1; }

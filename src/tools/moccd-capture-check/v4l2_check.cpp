@@ -146,6 +146,33 @@ int run_v4l2_check(const V4l2CheckOptions& options) {
   // vivid stamps the end of frame as the fill time plus 9/10 of the frame period
   // (vivid-kthread-cap.c, cap_frame_eof_offset): that is its exposure, taken back here.
   config.eof_to_start_of_exposure_ns = 1000000000ull / 15 * 9 / 10;
+  // What vivid refuses must be reported with the device, before anything streams.
+  struct Refusal {
+    const char* what;
+    std::uint32_t fourcc;
+    int width;
+    std::uint32_t denominator;
+    const char* expected;
+  };
+  const Refusal refusals[] = {
+      {"format", V4L2_PIX_FMT_Y10P, 320, 15, "refused format"},  // vivid has no packed Y10
+      {"size", V4L2_PIX_FMT_GREY, 333, 15, "refused format"},    // webcam sizes only
+      {"rate", V4L2_PIX_FMT_GREY, 320, 1000, "refused frame interval"},
+  };
+  for (const Refusal& r : refusals) {
+    V4l2CaptureConfig bad = config;
+    bad.camera_count = 1;
+    bad.cameras[0].fourcc = r.fourcc;
+    bad.cameras[0].width = r.width;
+    bad.interval_denominator = r.denominator;
+    V4l2Capture refused(bad);
+    const Status got = refused.start();
+    log.expect(got == Status::kFormatError && std::strstr(refused.last_error().c_str(), r.expected) &&
+                   std::strstr(refused.last_error().c_str(), options.devices[0]),
+               "refused %s: %s: %s", r.what, status_name(got), refused.last_error().c_str());
+    std::printf("refused %s reported: %s\n", r.what, refused.last_error().c_str());
+  }
+
   V4l2Capture capture(config);
   const std::uint64_t start_ns = monotonic_ns();
   Status status = capture.start();
