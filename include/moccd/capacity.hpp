@@ -47,6 +47,9 @@ inline constexpr int kFramePoolSlots = 4;
 // the per-camera bookkeeping is a few hundred bytes a buffer.
 inline constexpr int kMaxCaptureBuffers = 8;
 
+// Fault events a replay source can inject at once (file HAL fault tests); 48 bytes each.
+inline constexpr int kMaxFaultEvents = 16;
+
 // Longest file path any init-time parser keeps, and the length of a status message.
 inline constexpr int kMaxPathLength = 512;
 inline constexpr int kMaxMessageLength = 256;
