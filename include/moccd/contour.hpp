@@ -61,10 +61,9 @@ class LimbContour {
   // orientation of the control polygon closed at the elbow. For an outline of +/- r about an axis
   // that polygon's signed area is about 2 r L (L the projected length), so its sign changes only
   // when the silhouette collapses (then kDegenerate), never by noise or a bent wrist.
-  // Known limit of the 13-point outline: where hand and forearm overlap in the image (a strongly
-  // bent wrist, or a bent wrist with the forearm foreshortened) the outline crosses itself near
-  // the wrist, and the few samples in the loop have normals facing the loop's inside. No choice
-  // of sign can fix that: the single polyline is not the silhouette there.
+  // Where hand and forearm overlap in the image (a bent wrist, a foreshortened forearm) the
+  // outline curls over itself; the samples there keep correct local normals, but beyond them
+  // lies the other part of the limb (an occlusion edge, not the silhouette).
   // tests/geometry/test_contour.cpp measures how often (NormalsPointOutOfTheSilhouette).
   Status compute(const Phi& phi, const Camera& camera, CameraContour& out) const;
 

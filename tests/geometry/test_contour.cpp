@@ -53,17 +53,19 @@ LimbContour make_contour(int samples) {
   return contour;
 }
 
-// Even-odd rule for a polygon of n points closed from the last back to the first.
+// Whether p is inside a polygon of n points closed from the last back to the first, by the
+// non-zero winding rule: where the outline curls over itself (hand across forearm) the doubly
+// covered region is inside the silhouette too, which the even-odd rule would call outside.
 bool inside_polygon(const Vec2* polygon, int n, const Vec2& p) {
-  bool inside = false;
+  int winding = 0;
   for (int i = 0, j = n - 1; i < n; j = i++) {
-    const Vec2& a = polygon[i];
-    const Vec2& b = polygon[j];
-    if ((a(1) > p(1)) != (b(1) > p(1)) && p(0) < (b(0) - a(0)) * (p(1) - a(1)) / (b(1) - a(1)) + a(0)) {
-      inside = !inside;
-    }
+    const Vec2& a = polygon[j];
+    const Vec2& b = polygon[i];
+    const Real side = (b(0) - a(0)) * (p(1) - a(1)) - (p(0) - a(0)) * (b(1) - a(1));
+    if (a(1) <= p(1) && b(1) > p(1) && side > 0) ++winding;
+    if (a(1) > p(1) && b(1) <= p(1) && side < 0) --winding;
   }
-  return inside;
+  return winding != 0;
 }
 
 // Three cameras about 1.5 m from the limb's workspace, as on the sensor head, with the real
@@ -139,17 +141,24 @@ TEST(Contour, ControlPointsOfALimbSeenFromAbove) {
   CHECK(tip_normal.normalized()(0) > 1 - 1e-12);
 }
 
-// Share of samples (of 100 random poses seen by the three cameras) whose point half a pixel along
-// the normal is outside the silhouette and half a pixel against it inside. The silhouette is the
-// curve itself, densely sampled and closed across the elbow.
-static double normal_agreement(Real max_bend, std::uint32_t seed, int* checked) {
+// Normals of the samples of 50 random poses seen by the three cameras, against the silhouette
+// (the curve itself, densely sampled, closed across the elbow, non-zero winding): half a pixel
+// along the normal should be outside it, half a pixel against it inside.
+struct NormalCheck {
+  int checked = 0;
+  int right = 0;     // both hold
+  int reversed = 0;  // neither holds: the normal faces the limb's inside
+  int covered = 0;   // inward inside, outward inside too: another part of the limb lies beyond
+  int thin = 0;      // outward outside, inward outside too: within half a pixel of a corner
+};
+
+static NormalCheck check_normals(Real max_bend, std::uint32_t seed) {
   Camera cameras[3];
   make_rig(cameras);
   const LimbContour dense = make_contour(capacity::kMaxSamplePoints);
   const LimbContour contour = make_contour(37);
   std::mt19937 rng(seed);
-  int agreeing = 0;
-  *checked = 0;
+  NormalCheck result;
   static CameraContour outline, out;
   Vec2 polygon[capacity::kMaxSamplePoints];
   for (int trial = 0; trial < 50; ++trial) {
@@ -162,31 +171,39 @@ static double normal_agreement(Real max_bend, std::uint32_t seed, int* checked) 
       for (int k = 0; k < outline.sample_count; ++k) polygon[k] = outline.samples[k].point;
       for (int k = 1; k + 1 < out.sample_count; ++k) {
         const ContourSample& s = out.samples[k];
+        if (!s.valid) continue;
         const bool outside = !inside_polygon(polygon, outline.sample_count, s.point + 0.5 * s.normal);
         const bool inside = inside_polygon(polygon, outline.sample_count, s.point - 0.5 * s.normal);
-        agreeing += (outside && inside) ? 1 : 0;
-        ++*checked;
+        ++result.checked;
+        if (outside && inside) ++result.right;
+        if (!outside && !inside) ++result.reversed;
+        if (!outside && inside) ++result.covered;
+        if (outside && !inside) ++result.thin;
       }
     }
   }
-  return static_cast<double>(agreeing) / *checked;
+  return result;
 }
 
 TEST(Contour, NormalsPointOutOfTheSilhouette) {
-  // Wrist bent by up to about 20 degrees: only samples within half a pixel of the concave corner
-  // at the wrist step (r3 to the wider r4) can disagree; measured 0.9943 with this seed.
-  int checked = 0;
-  const double straight = normal_agreement(0.25, 17, &checked);
-  CHECK(checked > 4000);
-  CHECK_TEXT(straight > 0.99, StringFromFormat("%.4f of %d", straight, checked).asCharString());
-  // Wrist bent by up to about 60 degrees: where hand and forearm overlap in the image the
-  // outline crosses itself near the wrist, a small loop in which the curve runs backwards; there
-  // the normals face the loop's inside. Documented in contour.hpp;
-  // measured 0.9710 with this seed.
-  const double bent = normal_agreement(0.8, 18, &checked);
-  CHECK_TEXT(bent > 0.95, StringFromFormat("%.4f of %d", bent, checked).asCharString());
-  UT_PRINT(StringFromFormat("normals right: %.4f (bend up to ~20 deg), %.4f (bend up to ~60 deg)", straight, bent)
-               .asCharString());
+  // Hand angles within 0.25 rad (a wrist bent up to about 20 degrees) and within 0.8 rad (up to
+  // about 60 degrees) of the forearm's.
+  for (Real max_bend : {0.25, 0.8}) {
+    const NormalCheck c = check_normals(max_bend, max_bend < 0.5 ? 17 : 18);
+    CHECK(c.checked > 4000);
+    UT_PRINT(StringFromFormat("hand angles within %.2f rad: %d samples, right %d, reversed %d, covered by another "
+                              "part %d, at a thin corner %d",
+                              max_bend, c.checked, c.right, c.reversed, c.covered, c.thin)
+                 .asCharString());
+    // A reversed normal would send the fit the wrong way: about one in several thousand, at
+    // the most contorted poses (measured 0 and 1 with these seeds).
+    CHECK(c.reversed <= c.checked / 1000);
+    // Where hand and forearm overlap in the image the outline curls over itself; beyond those
+    // samples lies the other part of the limb (an occlusion edge rather than the silhouette).
+    // Measured 0.6 % and 2.8 % of samples with these seeds.
+    CHECK(c.covered <= c.checked / 20);
+    CHECK(c.thin <= c.checked / 100);
+  }
 }
 
 TEST(Contour, SampleJacobiansMatchCentralDifferences) {
