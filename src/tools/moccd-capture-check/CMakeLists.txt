@@ -8,3 +8,6 @@ target_sources(moccd-capture-check PRIVATE
   $<$<TARGET_EXISTS:moccd_hal_libcamera>:${CMAKE_CURRENT_SOURCE_DIR}/with_libcamera/libcamera_check.cpp>)
 target_compile_definitions(moccd-capture-check PRIVATE
   $<$<TARGET_EXISTS:moccd_hal_libcamera>:MOCCD_HAVE_LIBCAMERA=1>)
+# The no-heap contract measured on real drivers: the tests' allocation counter, compiled in.
+target_sources(moccd-capture-check PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/heap_counter.cpp)
+target_include_directories(moccd-capture-check PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -9,6 +9,7 @@
 
 #include "check_log.hpp"
 #include "device_controls.hpp"
+#include "heap_counter.hpp"
 #include "v4l2/v4l2_capture.hpp"
 
 namespace moccd {
@@ -201,7 +202,11 @@ int run_v4l2_check(const V4l2CheckOptions& options) {
   capture_sets(capture, 5, settle_start, log);
   Tally steady;
   const std::uint64_t t0 = monotonic_ns();
+  test::HeapCounter heap;
   capture_sets(capture, options.sets, steady, log);
+  const std::uint64_t steady_allocations = heap.allocations();
+  log.expect(steady_allocations == 0, "steady: %llu heap allocations",
+             static_cast<unsigned long long>(steady_allocations));
   for (int c = 0; c < 3; ++c) {
     std::printf("camera %d: %s timestamps\n", c,
                 capture.camera(c).end_of_frame_stamps() ? "end-of-frame" : "start-of-exposure");
@@ -237,6 +242,7 @@ int run_v4l2_check(const V4l2CheckOptions& options) {
              static_cast<unsigned long long>(dropping.gaps[2]));
 
   // 3. Unplug camera 1: reported with its path, the others go on, it comes back once reopened.
+  heap.restart();
   DeviceControls unplug(options.devices[1]);
   log.expect(unplug.set("Disconnect", 1), "cannot press vivid's Disconnect");
   unplug.close();  // vivid reconnects once every handle is closed
@@ -265,19 +271,23 @@ int run_v4l2_check(const V4l2CheckOptions& options) {
   Tally after;
   capture_sets(capture, 20, after, log);
   log.expect(after.full >= 16, "after faults: %d of 20 sets complete", after.full);
+  const std::uint64_t fault_allocations = heap.allocations();
+  log.expect(fault_allocations == 0, "faults and reopening: %llu heap allocations",
+             static_cast<unsigned long long>(fault_allocations));
   capture.stop();
 
   const CaptureStats stats = capture.stats();
   std::printf(
       "MOCCD_VM_RESULT %s %s start_ms=%.1f sets=%llu full_steady=%d/%d rate=%.1f/s "
       "max_skew_us=%lld drops_seen=%llu drops_counted=%llu errors=%llu unplug_back_ms=%ld "
-      "fatal_back_ms=%ld%s%s\n",
+      "fatal_back_ms=%ld heap_steady=%llu heap_faults=%llu%s%s\n",
       options.label, log.failures() == 0 ? "PASS" : "FAIL", start_ms,
       static_cast<unsigned long long>(stats.sets_delivered), steady.full, steady.sets,
       steady.sets / seconds, static_cast<long long>(steady.max_skew_ns / 1000),
       static_cast<unsigned long long>(dropping.gaps[2]), static_cast<unsigned long long>(dropped),
       static_cast<unsigned long long>(stats.errors), unplug_back_ms, fatal_back_ms,
-      log.failures() == 0 ? "" : " first_failure=", log.first());
+      static_cast<unsigned long long>(steady_allocations),
+      static_cast<unsigned long long>(fault_allocations), log.failures() == 0 ? "" : " first_failure=", log.first());
   return log.failures() == 0 ? 0 : 1;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "../check_log.hpp"
+#include "heap_counter.hpp"
 #include "libcamera/libcamera_capture.hpp"
 
 namespace moccd {
@@ -43,6 +44,8 @@ int run_libcamera_check(const char* label, int sets) {
   std::uint64_t last_stamp = 0;
   std::uint32_t last_sequence = 0;
   const std::uint64_t t0 = monotonic_ns();
+  // libcamera allocates in its request cycle (see libcamera_capture.hpp): measured, not required.
+  test::HeapCounter heap;
   for (int attempt = 0; attempt < 3 * sets && got < sets; ++attempt) {
     const hal::FrameSet* set = nullptr;
     status = capture.acquire(&set, 3000);
@@ -78,13 +81,16 @@ int run_libcamera_check(const char* label, int sets) {
     capture.release(set);
     ++got;
   }
+  const std::uint64_t allocations = heap.allocations();
   const double seconds = static_cast<double>(monotonic_ns() - t0) / 1e9;
   log.expect(got == sets, "%d of %d sets", got, sets);
   capture.stop();
   const hal::CaptureStats stats = capture.stats();
-  std::printf("MOCCD_VM_RESULT %s %s start_ms=%.1f sets=%d rate=%.1f/s dropped=%llu%s%s\n", label,
-              log.failures() == 0 ? "PASS" : "FAIL", start_ms, got, got / seconds,
-              static_cast<unsigned long long>(stats.frames_dropped),
+  std::printf(
+      "MOCCD_VM_RESULT %s %s start_ms=%.1f sets=%d rate=%.1f/s dropped=%llu heap_per_set=%.1f%s%s\n",
+      label, log.failures() == 0 ? "PASS" : "FAIL", start_ms, got, got / seconds,
+      static_cast<unsigned long long>(stats.frames_dropped),
+      got > 0 ? static_cast<double>(allocations) / got : 0.0,
               log.failures() == 0 ? "" : " first_failure=", log.first());
   return log.failures() == 0 ? 0 : 1;
 }
