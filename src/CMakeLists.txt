@@ -8,7 +8,7 @@ moccd_folder_library(moccd_io ${CMAKE_CURRENT_SOURCE_DIR}/io PUBLIC moccd yaml-c
 add_library(moccd::io ALIAS moccd_io)
 
 # Optional parts, each in a folder of its own; present folders are built.
-foreach(part IN ITEMS render reference stream daemon)
+foreach(part IN ITEMS render reference eval stream daemon)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -16,7 +16,7 @@ endif()
 
 # Every folder of tests/ but support/ is one test binary with all project libraries.
 set(project_libs moccd moccd_io moccd_hal_common)
-foreach(optional IN ITEMS moccd_hal_file moccd_hal_v4l2 moccd_render moccd_reference moccd_stream
+foreach(optional IN ITEMS moccd_hal_file moccd_hal_v4l2 moccd_render moccd_reference moccd_eval moccd_stream
                          moccd_daemon)
   if(TARGET ${optional})
     list(APPEND project_libs ${optional})
