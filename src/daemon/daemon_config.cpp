@@ -1,0 +1,432 @@
+// Reading and checking moccd-trackd's YAML configuration (init only: this file allocates freely).
+// Every key is known: an unknown or misspelt key is an error, not silently ignored.
+#include "daemon/daemon_config.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <initializer_list>
+#include <string>
+
+namespace moccd {
+namespace daemon {
+namespace {
+
+// A failed check: the message is already in `error`.
+struct ConfigError {};
+
+class Reader {
+ public:
+  explicit Reader(Message& error) : error_(error) {}
+
+  [[noreturn]] void fail(const std::string& key, const char* what) {
+    error_.set("config: %s: %s", key.c_str(), what);
+    throw ConfigError{};
+  }
+
+  void known_keys(const YAML::Node& map, const std::string& where,
+                  std::initializer_list<const char*> keys) {
+    if (!map.IsMap()) fail(where.empty() ? "(top level)" : where, "must be a mapping");
+    for (const auto& entry : map) {
+      const std::string name = entry.first.as<std::string>();
+      bool known = false;
+      for (const char* k : keys) known = known || name == k;
+      if (!known) fail(join(where, name), "unknown key");
+    }
+  }
+
+  static std::string join(const std::string& where, const std::string& key) {
+    return where.empty() ? key : where + "." + key;
+  }
+
+  double real(const YAML::Node& node, const std::string& key, double min, double max) {
+    double v = 0;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be a number");
+    }
+    if (!std::isfinite(v) || v < min || v > max) {
+      char what[96];
+      std::snprintf(what, sizeof what, "must be in [%g, %g]", min, max);
+      fail(key, what);
+    }
+    return v;
+  }
+
+  int integer(const YAML::Node& node, const std::string& key, long min, long max) {
+    long v = 0;
+    try {
+      v = node.as<long>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be an integer");
+    }
+    if (v < min || v > max) {
+      char what[96];
+      std::snprintf(what, sizeof what, "must be in [%ld, %ld]", min, max);
+      fail(key, what);
+    }
+    return static_cast<int>(v);
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& key) {
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(key, "must be true or false");
+    }
+  }
+
+  std::string text(const YAML::Node& node, const std::string& key) {
+    if (!node.IsScalar()) fail(key, "must be a string");
+    return node.as<std::string>();
+  }
+
+  void path(const YAML::Node& node, const std::string& key, char* out, std::size_t size) {
+    const std::string s = text(node, key);
+    if (s.empty()) fail(key, "must not be empty");
+    if (s.size() >= size) fail(key, "is too long");
+    std::memcpy(out, s.c_str(), s.size() + 1);
+  }
+
+  void phi(const YAML::Node& node, const std::string& key, Phi& out, double min, double max) {
+    if (!node.IsSequence() || node.size() != static_cast<std::size_t>(kPhiDim))
+      fail(key, "must be a list of 9 numbers [p1x, p1y, p1z, alpha1, beta1, alpha2, beta2, r1, r4]");
+    for (int i = 0; i < kPhiDim; ++i)
+      out[i] = real(node[static_cast<std::size_t>(i)], key + "[" + std::to_string(i) + "]", min, max);
+  }
+
+ private:
+  Message& error_;
+};
+
+struct RealParam {
+  const char* name;
+  Real MoccdParams::*member;
+  double min, max;
+};
+struct IntParam {
+  const char* name;
+  int MoccdParams::*member;
+  long min, max;
+};
+
+// The MOCCD's tuning parameters, under the names of moccd_params.hpp.
+const RealParam kMoccdReals[] = {
+    {"pixel_step", &MoccdParams::pixel_step, 0.25, 4},
+    {"min_sigma_px", &MoccdParams::min_sigma_px, 0.01, 100},
+    {"max_sigma_px", &MoccdParams::max_sigma_px, 0.1, 1000},
+    {"gamma1", &MoccdParams::gamma1, 0, 1},
+    {"gamma2", &MoccdParams::gamma2, 0.1, 100},
+    {"gamma3", &MoccdParams::gamma3, 0.1, 100},
+    {"gamma4", &MoccdParams::gamma4, 0, 100},
+    {"smoothing_samples", &MoccdParams::smoothing_samples, 0.01, 100},
+    {"variance_floor", &MoccdParams::variance_floor, 1e-12, 1},
+    {"contraction", &MoccdParams::contraction, 0, 1},
+    {"step_tolerance", &MoccdParams::step_tolerance, 1e-6, 10},
+    {"max_step_mahalanobis", &MoccdParams::max_step_mahalanobis, 1e-3, 100},
+    {"saturation_level", &MoccdParams::saturation_level, 0, 1},
+    {"max_saturated_share", &MoccdParams::max_saturated_share, 0, 1},
+    {"min_information", &MoccdParams::min_information, 0, 1e9},
+    {"min_separation", &MoccdParams::min_separation, 0, 1e3},
+    {"confirm_tolerance_px", &MoccdParams::confirm_tolerance_px, 0.01, 100},
+    {"confirm_min_gain", &MoccdParams::confirm_min_gain, 0, 100},
+    {"min_radius", &MoccdParams::min_radius, 0.001, 0.5},
+    {"max_radius", &MoccdParams::max_radius, 0.001, 0.5},
+};
+const IntParam kMoccdInts[] = {
+    {"samples_per_camera", &MoccdParams::samples_per_camera, 4, capacity::kMaxSamplePoints},
+    {"max_half_window", &MoccdParams::max_half_window, 1, (capacity::kMaxPixelsPerNormal - 1) / 2},
+    {"min_half_window", &MoccdParams::min_half_window, 1, (capacity::kMaxPixelsPerNormal - 1) / 2},
+    {"min_iterations", &MoccdParams::min_iterations, 1, 1000},
+    {"max_iterations", &MoccdParams::max_iterations, 1, 1000},
+    {"min_valid_samples_per_camera", &MoccdParams::min_valid_samples_per_camera, 1, capacity::kMaxSamplePoints},
+    {"min_valid_samples_total", &MoccdParams::min_valid_samples_total, 1,
+     capacity::kMaxSamplePoints * capacity::kMaxCameras},
+    {"confirm_search_px", &MoccdParams::confirm_search_px, 1, 100},
+};
+
+void read_moccd(Reader& r, const YAML::Node& node, MoccdParams& params) {
+  if (!node.IsMap()) r.fail("tracker.moccd", "must be a mapping");
+  for (const auto& entry : node) {
+    const std::string name = entry.first.as<std::string>();
+    const std::string key = "tracker.moccd." + name;
+    bool known = false;
+    for (const RealParam& p : kMoccdReals) {
+      if (name == p.name) {
+        params.*p.member = r.real(entry.second, key, p.min, p.max);
+        known = true;
+      }
+    }
+    for (const IntParam& p : kMoccdInts) {
+      if (name == p.name) {
+        params.*p.member = r.integer(entry.second, key, p.min, p.max);
+        known = true;
+      }
+    }
+    if (!known) r.fail(key, "unknown key");
+  }
+}
+
+void read_faults(Reader& r, const YAML::Node& list, hal::FaultPlan& plan) {
+  struct Kind {
+    const char* name;
+    hal::FaultKind kind;
+  };
+  static const Kind kKinds[] = {
+      {"drop", hal::FaultKind::kDrop},           {"missing", hal::FaultKind::kMissing},
+      {"black", hal::FaultKind::kBlack},         {"saturated", hal::FaultKind::kSaturated},
+      {"noise", hal::FaultKind::kNoise},         {"stripes", hal::FaultKind::kStripes},
+      {"freeze", hal::FaultKind::kFreeze},       {"timestamp_offset", hal::FaultKind::kTimestampOffset},
+      {"delay", hal::FaultKind::kDelay},
+  };
+  if (!list.IsSequence()) r.fail("file.faults", "must be a list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string where = "file.faults[" + std::to_string(i) + "]";
+    const YAML::Node e = list[i];
+    r.known_keys(e, where, {"kind", "camera", "first_frame", "last_frame", "probability", "value"});
+    if (!e["kind"]) r.fail(where + ".kind", "is required");
+    hal::FaultEvent event;
+    const std::string kind = r.text(e["kind"], where + ".kind");
+    bool known = false;
+    for (const Kind& k : kKinds) {
+      if (kind == k.name) {
+        event.kind = k.kind;
+        known = true;
+      }
+    }
+    if (!known) r.fail(where + ".kind", "must be drop, missing, black, saturated, noise, stripes, freeze, timestamp_offset or delay");
+    if (e["camera"]) event.camera = r.integer(e["camera"], where + ".camera", -1, capacity::kMaxCameras - 1);
+    if (e["first_frame"]) event.first_frame = r.integer(e["first_frame"], where + ".first_frame", 0, 1L << 30);
+    if (e["last_frame"]) event.last_frame = r.integer(e["last_frame"], where + ".last_frame", -1, 1L << 30);
+    if (e["probability"]) event.probability = r.real(e["probability"], where + ".probability", 0, 1);
+    if (e["value"]) event.value = r.integer(e["value"], where + ".value", -(1L << 30), 1L << 30);
+    if (!plan.add(event)) r.fail(where, "too many fault events");
+  }
+}
+
+void read_tracker(Reader& r, const YAML::Node& node, DaemonConfig& c) {
+  r.known_keys(node, "tracker",
+               {"filters", "parallel_instances", "camera_mask", "tracking_confirmation",
+                "degraded_confirmation", "coast_frames", "reinitialisation", "nominal_fps",
+                "prior_sigma", "initial_sigma", "moccd"});
+  TrackerConfig& t = c.tracker;
+  if (const YAML::Node f = node["filters"]) {
+    if (!f.IsSequence() || f.size() < 1 || f.size() > static_cast<std::size_t>(capacity::kMaxFilters))
+      r.fail("tracker.filters", "must be a list of 1 to 3 of cp, cv, ca");
+    t.model_count = static_cast<int>(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const std::string m = r.text(f[i], "tracker.filters");
+      if (m == "cp") t.models[i] = MotionModel::kConstantPosition;
+      else if (m == "cv") t.models[i] = MotionModel::kConstantVelocity;
+      else if (m == "ca") t.models[i] = MotionModel::kConstantAcceleration;
+      else r.fail("tracker.filters", "each entry must be cp, cv or ca");
+      for (std::size_t j = 0; j < i; ++j)
+        if (t.models[j] == t.models[i]) r.fail("tracker.filters", "a model appears twice");
+    }
+  }
+  if (node["parallel_instances"]) c.parallel_instances = r.boolean(node["parallel_instances"], "tracker.parallel_instances");
+  if (node["camera_mask"])
+    t.camera_mask = static_cast<std::uint8_t>(r.integer(node["camera_mask"], "tracker.camera_mask", 1, (1 << capacity::kMaxCameras) - 1));
+  if (node["tracking_confirmation"])
+    t.tracking_confirmation = r.real(node["tracking_confirmation"], "tracker.tracking_confirmation", 0, 1);
+  if (node["degraded_confirmation"])
+    t.degraded_confirmation = r.real(node["degraded_confirmation"], "tracker.degraded_confirmation", 0, 1);
+  if (node["coast_frames"]) t.coast_frames = r.integer(node["coast_frames"], "tracker.coast_frames", 0, 1000);
+  if (const YAML::Node n = node["reinitialisation"]) {
+    const std::string v = r.text(n, "tracker.reinitialisation");
+    if (v == "last_good") t.reinitialisation = Reinitialisation::kLastGood;
+    else if (v == "coarse_pose") t.reinitialisation = Reinitialisation::kCoarsePose;
+    else r.fail("tracker.reinitialisation", "must be last_good or coarse_pose");
+  }
+  if (node["nominal_fps"]) t.nominal_frame_interval = 1.0 / r.real(node["nominal_fps"], "tracker.nominal_fps", 1, 1000);
+  if (node["prior_sigma"]) r.phi(node["prior_sigma"], "tracker.prior_sigma", t.prior_sigma, 1e-6, 10);
+  if (node["initial_sigma"]) r.phi(node["initial_sigma"], "tracker.initial_sigma", t.initial_sigma, 1e-6, 10);
+  if (node["moccd"]) read_moccd(r, node["moccd"], t.moccd);
+}
+
+void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
+  r.known_keys(root, "",
+               {"version", "hal", "file", "v4l2", "libcamera", "rig", "person", "initial_pose",
+                "tracker", "output", "health"});
+  if (!root["version"] || r.integer(root["version"], "version", 1, 1000) != 1)
+    r.fail("version", "must be 1");
+  if (const YAML::Node n = root["hal"]) {
+    const std::string v = r.text(n, "hal");
+    if (v == "file") c.hal = HalKind::kFile;
+    else if (v == "v4l2") c.hal = HalKind::kV4l2;
+    else if (v == "libcamera") c.hal = HalKind::kLibcamera;
+    else r.fail("hal", "must be file, v4l2 or libcamera");
+  }
+  if (const YAML::Node f = root["file"]) {
+    r.known_keys(f, "file", {"sequence", "playback", "loop", "fault_seed", "faults"});
+    if (f["sequence"]) r.path(f["sequence"], "file.sequence", c.sequence_dir, sizeof c.sequence_dir);
+    if (const YAML::Node p = f["playback"]) {
+      const std::string v = r.text(p, "file.playback");
+      if (v == "lockstep") c.pacing = Pacing::kLockstep;
+      else if (v == "recorded_rate") c.pacing = Pacing::kRecordedRate;
+      else if (v == "free_run") c.pacing = Pacing::kFreeRun;
+      else r.fail("file.playback", "must be lockstep, recorded_rate or free_run");
+    }
+    if (f["loop"]) c.loop = r.boolean(f["loop"], "file.loop");
+    if (f["fault_seed"]) c.faults.seed = static_cast<std::uint64_t>(r.integer(f["fault_seed"], "file.fault_seed", 0, 1L << 30));
+    if (const YAML::Node list = f["faults"]) read_faults(r, list, c.faults);
+  }
+  if (const YAML::Node v = root["v4l2"]) {
+    r.known_keys(v, "v4l2", {"devices", "width", "height", "fps"});
+    if (const YAML::Node d = v["devices"]) {
+      if (!d.IsSequence() || d.size() < 1 || d.size() > static_cast<std::size_t>(capacity::kMaxCameras))
+        r.fail("v4l2.devices", "must be a list of 1 to 3 device paths");
+      c.v4l2.camera_count = static_cast<int>(d.size());
+      for (std::size_t i = 0; i < d.size(); ++i)
+        r.path(d[i], "v4l2.devices", c.v4l2.cameras[i].device, sizeof c.v4l2.cameras[i].device);
+    }
+    const int width = v["width"] ? r.integer(v["width"], "v4l2.width", 16, capacity::kMaxImageWidth) : 0;
+    const int height = v["height"] ? r.integer(v["height"], "v4l2.height", 16, capacity::kMaxImageHeight) : 0;
+    if ((width == 0) != (height == 0)) r.fail("v4l2.width", "width and height go together");
+    for (auto& cam : c.v4l2.cameras) {
+      cam.width = width;
+      cam.height = height;
+    }
+    if (v["fps"]) {
+      c.v4l2.interval_numerator = 1;
+      c.v4l2.interval_denominator = static_cast<std::uint32_t>(r.integer(v["fps"], "v4l2.fps", 1, 240));
+    }
+  }
+  if (root["libcamera"]) r.fail("libcamera", "this build has no libcamera backend");
+  if (root["rig"]) r.path(root["rig"], "rig", c.rig_file, sizeof c.rig_file);
+  if (const YAML::Node p = root["person"]) {
+    r.known_keys(p, "person", {"forearm_length", "hand_length"});
+    if (!p["forearm_length"] || !p["hand_length"])
+      r.fail("person", "needs forearm_length and hand_length (metres)");
+    c.person.forearm_length = r.real(p["forearm_length"], "person.forearm_length", 0.1, 0.6);
+    c.person.hand_length = r.real(p["hand_length"], "person.hand_length", 0.05, 0.35);
+    c.have_person = true;
+  }
+  if (root["initial_pose"]) {
+    r.phi(root["initial_pose"], "initial_pose", c.initial_pose, -100, 100);
+    if (c.initial_pose[kR1] <= 0 || c.initial_pose[kR4] <= 0)
+      r.fail("initial_pose", "the radii r1, r4 (last two entries) must be positive");
+    c.have_initial_pose = true;
+  }
+  if (root["tracker"]) read_tracker(r, root["tracker"], c);
+  if (const YAML::Node o = root["output"]) {
+    r.known_keys(o, "output", {"destination", "key_file", "session_file"});
+    if (o["destination"]) {
+      r.path(o["destination"], "output.destination", c.destination, sizeof c.destination);
+    }
+    if (o["key_file"]) r.path(o["key_file"], "output.key_file", c.key_file, sizeof c.key_file);
+    if (o["session_file"]) r.path(o["session_file"], "output.session_file", c.session_file, sizeof c.session_file);
+  }
+  if (const YAML::Node h = root["health"]) {
+    r.known_keys(h, "health", {"stall_timeout_ms", "status_interval_ms"});
+    if (h["stall_timeout_ms"]) c.stall_timeout_ms = r.integer(h["stall_timeout_ms"], "health.stall_timeout_ms", 20, 60000);
+    if (h["status_interval_ms"])
+      c.status_interval_ms = r.integer(h["status_interval_ms"], "health.status_interval_ms", 100, 60000);
+  }
+}
+
+}  // namespace
+
+const char* hal_kind_name(HalKind kind) {
+  switch (kind) {
+    case HalKind::kFile: return "file";
+    case HalKind::kV4l2: return "v4l2";
+    case HalKind::kLibcamera: return "libcamera";
+  }
+  return "unknown";
+}
+
+Status load_daemon_config(const char* path, DaemonConfig& config, Message& error) {
+  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    error.set("config %s: %s", path, std::strerror(errno));
+    return errno == ENOENT ? Status::kMissing : Status::kIoError;
+  }
+  std::string text;
+  char chunk[4096];
+  ssize_t n;
+  while ((n = ::read(fd, chunk, sizeof chunk)) > 0 && text.size() <= kMaxConfigFileBytes)
+    text.append(chunk, static_cast<std::size_t>(n));
+  ::close(fd);
+  if (n < 0) {
+    error.set("config %s: %s", path, std::strerror(errno));
+    return Status::kIoError;
+  }
+  if (text.size() > kMaxConfigFileBytes) {
+    error.set("config %s: larger than %zu bytes", path, kMaxConfigFileBytes);
+    return Status::kFormatError;
+  }
+  Reader reader(error);
+  try {
+    read_config(reader, YAML::Load(text), config);
+  } catch (const ConfigError&) {
+    return Status::kInvalidArgument;
+  } catch (const YAML::Exception& e) {
+    error.set("config %s: line %d: %s", path, e.mark.line + 1, e.msg.c_str());
+    return Status::kFormatError;
+  }
+  return Status::kOk;
+}
+
+Status validate_daemon_config(const DaemonConfig& c, bool replay, Message& error) {
+  if (c.key_file[0] == '\0') {
+    error.set("config: output.key_file: the stream needs a key file (or --key FILE)");
+    return Status::kInvalidArgument;
+  }
+  if (c.tracker.degraded_confirmation > c.tracker.tracking_confirmation) {
+    error.set("config: tracker.degraded_confirmation: must not exceed tracker.tracking_confirmation");
+    return Status::kInvalidArgument;
+  }
+  if (c.tracker.moccd.min_iterations > c.tracker.moccd.max_iterations) {
+    error.set("config: tracker.moccd.min_iterations: must not exceed max_iterations");
+    return Status::kInvalidArgument;
+  }
+  if (c.tracker.moccd.min_half_window > c.tracker.moccd.max_half_window) {
+    error.set("config: tracker.moccd.min_half_window: must not exceed max_half_window");
+    return Status::kInvalidArgument;
+  }
+  if (c.tracker.moccd.min_radius >= c.tracker.moccd.max_radius) {
+    error.set("config: tracker.moccd.min_radius: must be below max_radius");
+    return Status::kInvalidArgument;
+  }
+  if (replay) return Status::kOk;
+  switch (c.hal) {
+    case HalKind::kFile:
+      if (c.sequence_dir[0] == '\0') {
+        error.set("config: file.sequence: hal file needs a sequence folder");
+        return Status::kInvalidArgument;
+      }
+      return Status::kOk;  // the sequence brings its own rig, person and initial pose
+    case HalKind::kLibcamera:
+      error.set("config: hal: this build has no libcamera backend");
+      return Status::kUnsupported;
+    case HalKind::kV4l2:
+      if (c.v4l2.cameras[0].device[0] == '\0') {
+        error.set("config: v4l2.devices: hal v4l2 needs the camera devices");
+        return Status::kInvalidArgument;
+      }
+      break;
+  }
+  if (c.rig_file[0] == '\0') {
+    error.set("config: rig: the sensor head needs its rig file");
+    return Status::kInvalidArgument;
+  }
+  if (!c.have_person) {
+    error.set("config: person: the sensor head needs forearm_length and hand_length");
+    return Status::kInvalidArgument;
+  }
+  if (!c.have_initial_pose) {
+    error.set("config: initial_pose: the sensor head needs a coarse initial pose");
+    return Status::kInvalidArgument;
+  }
+  return Status::kOk;
+}
+
+}  // namespace daemon
+}  // namespace moccd

@@ -1,0 +1,72 @@
+// The daemon's one configuration file (config/moccd-trackd.example.yaml documents every key). It is
+// read and validated once at start; every error names the key. Nothing is parsed afterwards.
+#pragma once
+
+#include <cstdint>
+
+#include "moccd/capacity.hpp"
+#include "moccd/limb_model.hpp"
+#include "moccd/status.hpp"
+#include "moccd/tracker.hpp"
+#include "moccd/types.hpp"
+#include "file/fault_plan.hpp"
+#include "v4l2/v4l2_capture.hpp"
+
+namespace moccd {
+namespace daemon {
+
+enum class HalKind { kFile, kV4l2, kLibcamera };
+
+// How the file HAL's frames meet a busy tracker.
+enum class Pacing {
+  kLockstep,      // the capture thread waits for the tracker: every frame is tracked (replays)
+  kRecordedRate,  // frames come at the recorded rate; those arriving while the tracker is busy drop
+  kFreeRun,       // frames come as fast as files are read; busy-tracker frames drop
+};
+
+inline constexpr std::size_t kMaxConfigFileBytes = 64 * 1024;
+inline constexpr int kMaxAddressLength = 63;
+
+struct DaemonConfig {
+  HalKind hal = HalKind::kFile;
+
+  // hal: file
+  char sequence_dir[capacity::kMaxPathLength] = {};
+  Pacing pacing = Pacing::kLockstep;
+  bool loop = false;
+  hal::FaultPlan faults;  // injected camera trouble, for tests of the health paths
+
+  // hal: v4l2 (devices, size, rate; the rest keeps the backend's defaults)
+  hal::V4l2CaptureConfig v4l2;
+
+  // The sensor head's calibration and person; a replay takes them from the sequence instead.
+  char rig_file[capacity::kMaxPathLength] = {};
+  bool have_person = false;
+  PersonDimensions person{0, 0};
+  bool have_initial_pose = false;
+  Phi initial_pose = Phi::Zero();
+
+  TrackerConfig tracker;
+  bool parallel_instances = false;  // the MOCCD instances on worker threads
+
+  // output
+  char destination[kMaxAddressLength + 1] = "127.0.0.1:47800";
+  char key_file[capacity::kMaxPathLength] = {};
+  char session_file[capacity::kMaxPathLength] = {};
+
+  // health
+  int stall_timeout_ms = 500;    // no tracking result for this long: a lost datagram goes out
+  int status_interval_ms = 1000;
+};
+
+// Reads `path` (at most kMaxConfigFileBytes) over the defaults already in `config`.
+Status load_daemon_config(const char* path, DaemonConfig& config, Message& error);
+
+// Whole-config checks, after the command line has had its say. A replay needs no rig, person or
+// initial pose in the file (the sequence has them); the sensor head needs all three.
+Status validate_daemon_config(const DaemonConfig& config, bool replay, Message& error);
+
+const char* hal_kind_name(HalKind kind);
+
+}  // namespace daemon
+}  // namespace moccd

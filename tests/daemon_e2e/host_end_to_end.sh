@@ -1,0 +1,151 @@
+#!/usr/bin/env bash
+# End to end on this machine, over 127.0.0.1 only: moccd-trackd replays a sequence with the file
+# HAL and moccd-recv verifies the stream; then forged and corrupted datagrams are sent to the
+# receiver; then the daemon runs endlessly and is stopped with SIGTERM; then a camera dies.
+# Usage: host_end_to_end.sh MOCCD_TRACKD MOCCD_RECV
+set -euo pipefail
+trackd="$1"
+recv="$2"
+source "$(dirname "$0")/common.sh"
+work=$(mktemp -d)
+trap cleanup EXIT
+
+frames=72
+make_key "$work/key"
+make_sequence "$work/seq" "$frames"
+
+start_receiver() {  # start_receiver NAME [options]: sets recv_pid and port
+  local name="$1"
+  shift
+  rm -f "$work/$name.port"
+  "$recv" --key "$work/key" --port 0 --port-file "$work/$name.port" --idle-ms 30000 "$@" \
+    > "$work/$name.out" 2> "$work/$name.log" &
+  recv_pid=$!
+  pids+=("$recv_pid")
+  wait_for_file "$work/$name.port" 10 || fail "$name: the receiver did not start"
+  port=$(cat "$work/$name.port")
+}
+
+echo "--- 1. replay: every frame arrives, sequence numbers gap-free"
+start_receiver replay --until-shutdown --quiet --csv "$work/replay.csv" --raw "$work/replay.raw"
+"$trackd" --replay "$work/seq" --key "$work/key" --destination "127.0.0.1:$port" 2> "$work/trackd.log" &
+trackd_pid=$!
+pids+=("$trackd_pid")
+wait_pid "$trackd_pid" 120 || { cat "$work/trackd.log" >&2; fail "moccd-trackd --replay exited non-zero"; }
+wait_pid "$recv_pid" 10 || fail "moccd-recv exited non-zero"
+cat "$work/trackd.log"
+cat "$work/replay.log"
+grep -q "summary:" "$work/trackd.log" || fail "no summary line from the daemon"
+accepted=$(summary_field "$work/replay.log" accepted)
+[ "$(summary_field "$work/replay.log" rejected)" = 0 ] || fail "the receiver rejected genuine datagrams"
+[ "$(summary_field "$work/replay.log" gaps)" = 0 ] || fail "sequence numbers have gaps"
+# One datagram per frame, alerts if any, and the shutdown datagram last.
+rows=$(($(wc -l < "$work/replay.csv") - 1))
+[ "$rows" = "$accepted" ] || fail "csv rows $rows != accepted $accepted"
+awk -F, -v frames="$frames" '
+  NR == 1 { next }
+  { if ($2 != NR - 1) { print "sequence " $2 " at row " NR - 1; bad = 1 } }
+  $8 == "none" { seen[$3]++ ; poses++ }
+  END {
+    for (f = 0; f < frames; f++) if (seen[f] != 1) { print "frame " f " seen " seen[f] + 0 " times"; bad = 1 }
+    if (poses != frames) { print "poses " poses " != frames " frames; bad = 1 }
+    if ($8 != "shutdown") { print "last datagram is not the shutdown one"; bad = 1 }
+    exit bad
+  }' "$work/replay.csv" || fail "the replay's stream is not one pose per frame in order"
+grep -q "latency_ms p50=" "$work/trackd.log" || fail "no latency figures"
+[ "$(stat -c %s "$work/replay.raw")" = $((accepted * 484)) ] || fail "raw record size"
+
+echo "--- 2. forged, corrupted and replayed datagrams are rejected"
+start_receiver forged
+first="$work/first.bin"
+dd if="$work/replay.raw" of="$first" bs=484 count=1 status=none
+dd if="$work/replay.raw" of="$work/seventy.bin" bs=484 skip=69 count=1 status=none
+printf 'not a pose datagram' > "$work/garbage.bin"
+send_bytes "$port" "$work/garbage.bin"                      # bad magic
+send_bytes "$port" "$first" 0 100                           # truncated
+cat "$first" "$first" > "$work/double.bin"
+send_bytes "$port" "$work/double.bin"                       # oversized
+cp "$first" "$work/flip.bin"
+printf '\x7f' | dd of="$work/flip.bin" bs=1 seek=70 conv=notrunc status=none
+send_bytes "$port" "$work/flip.bin"                         # bad checksum
+cp "$first" "$work/mac.bin"
+printf '\x00\x01\x02\x03' | dd of="$work/mac.bin" bs=1 seek=470 conv=notrunc status=none
+send_bytes "$port" "$work/mac.bin"                          # bad MAC
+make_key "$work/other.key"
+send_bytes "$port" "$work/seventy.bin"                      # genuine: accepted
+send_bytes "$port" "$work/seventy.bin"                      # replayed
+send_bytes "$port" "$first"                                 # 69 behind: too old
+sleep 0.5
+kill -TERM "$recv_pid"
+wait_pid "$recv_pid" 5
+cat "$work/forged.log"
+for expect in accepted=1 bad_magic=1 truncated=1 oversized=1 bad_checksum=1 bad_mac=1 replayed=1 too_old=1 rejected=7; do
+  grep -q " $expect" "$work/forged.log" || fail "receiver summary lacks $expect"
+done
+
+echo "--- 3. a wrong key: nothing is accepted"
+"$recv" --key "$work/other.key" --port 0 --port-file "$work/wrong.port" --idle-ms 2000 > /dev/null 2> "$work/wrong.log" &
+recv_pid=$!
+pids+=("$recv_pid")
+wait_for_file "$work/wrong.port" 10 || fail "receiver did not start"
+send_bytes "$(cat "$work/wrong.port")" "$first"
+wait_pid "$recv_pid" 10
+grep -q " accepted=0 " "$work/wrong.log" && grep -q " bad_mac=1" "$work/wrong.log" || fail "a foreign key was accepted"
+
+echo "--- 4. a world-readable key is refused by both ends"
+cp "$work/key" "$work/open.key"
+chmod 0644 "$work/open.key"
+if "$trackd" --replay "$work/seq" --key "$work/open.key" 2> "$work/open.log"; then fail "daemon took an open key"; fi
+grep -q "0644" "$work/open.log" || fail "no reason given for the open key"
+if "$recv" --key "$work/open.key" --idle-ms 100 2> /dev/null; then fail "receiver took an open key"; fi
+
+echo "--- 5. SIGTERM stops an endless run cleanly, with a shutdown datagram"
+cat > "$work/loop.yaml" <<YAML
+version: 1
+file:
+  playback: recorded_rate
+  loop: true
+health:
+  status_interval_ms: 200
+YAML
+start_receiver term --until-shutdown --quiet --csv "$work/term.csv"
+"$trackd" --replay "$work/seq" --config "$work/loop.yaml" --key "$work/key" \
+  --destination "127.0.0.1:$port" 2> "$work/term_trackd.log" &
+trackd_pid=$!
+pids+=("$trackd_pid")
+sleep 1.5
+kill -0 "$trackd_pid" || fail "the looping daemon ended by itself"
+kill -TERM "$trackd_pid"
+wait_pid "$trackd_pid" 5 || fail "the daemon did not exit with 0 after SIGTERM"
+wait_pid "$recv_pid" 5
+grep -q "Terminated: stopping" "$work/term_trackd.log" || fail "no stop message"
+[ "$(grep -c 'moccd-trackd: frames=' "$work/term_trackd.log")" -ge 3 ] || fail "fewer than 3 status lines in 1.5 s at 200 ms"
+tail -n 1 "$work/term.csv" | grep -q ",lost,0,shutdown," || fail "last datagram is not shutdown/lost"
+[ "$(summary_field "$work/term.log" gaps)" = 0 ] || fail "gaps after SIGTERM"
+
+echo "--- 6. a camera dies: a lost datagram goes out at once"
+cat > "$work/dies.yaml" <<YAML
+version: 1
+file:
+  playback: lockstep
+  faults:
+    - {kind: missing, camera: 1, first_frame: 30}
+YAML
+start_receiver dies --until-shutdown --quiet --csv "$work/dies.csv"
+"$trackd" --replay "$work/seq" --config "$work/dies.yaml" --key "$work/key" \
+  --destination "127.0.0.1:$port" 2> "$work/dies_trackd.log" &
+trackd_pid=$!
+pids+=("$trackd_pid")
+wait_pid "$trackd_pid" 120 || fail "daemon failed with a dead camera"
+wait_pid "$recv_pid" 5
+# The alert follows the last frame with camera 1 within one datagram or two.
+alert_row=$(awk -F, '$8 == "camera_lost" { print NR - 1; exit }' "$work/dies.csv")
+[ -n "$alert_row" ] || fail "no camera_lost datagram"
+awk -F, -v row="$alert_row" 'NR - 1 == row && ($6 != "lost" || $7 != 0) { exit 1 }' "$work/dies.csv" \
+  || fail "the camera_lost datagram does not say lost"
+frame_before=$(awk -F, -v row="$alert_row" 'NR - 1 == row { print $3 }' "$work/dies.csv")
+[ "$frame_before" -ge 26 ] && [ "$frame_before" -le 30 ] || fail "alert came at frame $frame_before, not at 30"
+awk -F, 'NR > 1 && $3 >= 30 && $8 == "none" && int($39) % 4 >= 2 { exit 1 }' "$work/dies.csv" \
+  || fail "camera 1 reported present after it died"
+
+echo "PASS: daemon end to end"
