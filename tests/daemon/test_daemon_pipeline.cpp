@@ -1,0 +1,300 @@
+// The whole daemon pipeline in this process: the file HAL replays a small sequence, the tracker
+// runs, the output thread sends the authenticated stream to a socket of the test on 127.0.0.1.
+// Checks: every frame published in order, no heap allocation in the steady state of all threads
+// (status lines and systemd notifications included), and the service loop's watchdog and status.
+#include <arpa/inet.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <atomic>
+#include <string>
+#include <thread>
+
+#include "daemon/pipeline.hpp"
+#include "daemon/service_loop.hpp"
+#include "daemon/systemd_notifier.hpp"
+#include "file/file_capture.hpp"
+#include "heap_counter.hpp"
+
+#include <CppUTest/TestHarness.h>
+#include <CppUTest/MemoryLeakWarningPlugin.h>
+
+using namespace moccd;
+using namespace moccd::daemon;
+
+namespace {
+
+constexpr int kFrames = 40;
+
+void write_text(const std::string& path, const std::string& text) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  CHECK(f != nullptr);
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+}
+
+// Three 160x120 cameras along +z at a bright band: enough for the pipeline, not a benchmark.
+std::string make_sequence(const char* name, int frames) {
+  const std::string dir = std::string("/tmp/moccd_pipeline_") + std::to_string(getpid()) + "_" + name;
+  mkdir(dir.c_str(), 0700);
+  std::string rig = "version: 1\ncameras:\n";
+  const char* offsets[3] = {"0.2", "0.0", "-0.2"};
+  for (int c = 0; c < 3; ++c) {
+    rig += "  - name: cam" + std::to_string(c) +
+           "\n    resolution: [160, 120]\n    intrinsics: [150.0, 150.0, 79.5, 59.5]\n"
+           "    distortion: [0, 0, 0, 0, 0]\n    T_cam_world: [1, 0, 0, " + offsets[c] +
+           ", 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]\n";
+  }
+  write_text(dir + "/rig.yaml", rig);
+  write_text(dir + "/sequence.yaml",
+             "version: 1\nname: pipeline\nframes: " + std::to_string(frames) +
+                 "\nfps: 25\nforearm_length: 0.27\nhand_length: 0.19\n"
+                 "init: [-0.2, 0.0, 1.2, 0.0, 0.0, 0.0, 0.0, 0.045, 0.042]\n");
+  std::string image = "P5\n160 120\n255\n";
+  for (int y = 0; y < 120; ++y) image.append(160, static_cast<char>(y >= 50 && y < 70 ? 200 : 60));
+  for (int c = 0; c < 3; ++c) {
+    const std::string cam = dir + "/cam" + std::to_string(c);
+    mkdir(cam.c_str(), 0700);
+    for (int f = 0; f < frames; ++f) {
+      char file[32];
+      std::snprintf(file, sizeof file, "/%06d.pgm", f);
+      FILE* out = std::fopen((cam + file).c_str(), "wb");
+      std::fwrite(image.data(), 1, image.size(), out);
+      std::fclose(out);
+    }
+  }
+  return dir;
+}
+
+void remove_sequence(const std::string& dir, int frames) {
+  for (int c = 0; c < 3; ++c) {
+    const std::string cam = dir + "/cam" + std::to_string(c);
+    for (int f = 0; f < frames; ++f) {
+      char file[32];
+      std::snprintf(file, sizeof file, "/%06d.pgm", f);
+      std::remove((cam + file).c_str());
+    }
+    rmdir(cam.c_str());
+  }
+  std::remove((dir + "/rig.yaml").c_str());
+  std::remove((dir + "/sequence.yaml").c_str());
+  rmdir(dir.c_str());
+}
+
+StreamKey test_key() {
+  StreamKey key;
+  for (int i = 0; i < 32; ++i) key.bytes[i] = static_cast<std::uint8_t>(0xA0 + i);
+  return key;
+}
+
+// The controller's end: a UDP socket on 127.0.0.1 and the verifier.
+struct Controller {
+  int fd = -1;
+  int port = 0;
+  StreamVerifier verifier{test_key()};
+  std::uint64_t accepted = 0, in_order = 0, shutdowns = 0;
+  std::uint64_t next_frame = 0, frames_in_order = 0;
+
+  Controller() {
+    fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    CHECK(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
+    socklen_t len = sizeof addr;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+    port = ntohs(addr.sin_port);
+    const int big = 1 << 20;
+    setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &big, sizeof big);
+  }
+  ~Controller() { close(fd); }
+
+  // Reads whatever has arrived; allocates nothing.
+  void drain() {
+    std::uint8_t buf[1024];
+    PoseDatagram pose;
+    for (;;) {
+      const ssize_t n = recv(fd, buf, sizeof buf, MSG_DONTWAIT | MSG_TRUNC);
+      if (n < 0) return;
+      if (verifier.verify(buf, static_cast<std::size_t>(n), pose) != StreamReject::kNone) continue;
+      ++accepted;
+      if (pose.sequence == accepted) ++in_order;
+      if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kShutdown)) ++shutdowns;
+      if (pose.alert == 0 && pose.frame_index == next_frame) {
+        ++frames_in_order;
+        ++next_frame;
+      }
+    }
+  }
+};
+
+void sleep_ms(int ms) {
+  timespec t{0, static_cast<long>(ms) * 1000000L};
+  nanosleep(&t, nullptr);
+}
+
+struct Fixture {
+  std::string dir;
+  std::unique_ptr<DaemonConfig> config{new DaemonConfig};
+  std::unique_ptr<hal::FileCapture> source;
+  std::unique_ptr<Pipeline> pipeline{new Pipeline};
+  Controller controller;
+  Message error;
+
+  void init(const char* name, Pacing pacing, bool parallel) {
+    dir = make_sequence(name, kFrames);
+    config->hal = HalKind::kFile;
+    config->pacing = pacing;
+    config->parallel_instances = parallel;
+    std::snprintf(config->destination, sizeof config->destination, "127.0.0.1:%d", controller.port);
+    hal::FileCaptureConfig file;
+    file.sequence_dir = dir;
+    file.playback = pacing == Pacing::kRecordedRate ? hal::PlaybackMode::kRecordedRate
+                                                    : hal::PlaybackMode::kAsFastAsPossible;
+    source.reset(new hal::FileCapture(file));
+    CHECK_TEXT(ok(source->init_status()), source->last_error().c_str());
+    CHECK_TEXT(ok(pipeline->init(*config, *source, false, source->rig(), source->sequence().person,
+                                 source->sequence().init, test_key(), 77, error)),
+               error.c_str());
+  }
+  ~Fixture() {
+    pipeline.reset();
+    if (!dir.empty()) remove_sequence(dir, kFrames);
+  }
+};
+
+// systemd's end of NOTIFY_SOCKET: a thread that reads and counts every message at once (a full
+// socket would block the sender, as it would with a hung systemd). Allocates nothing while it runs.
+class NotifyListener {
+ public:
+  explicit NotifyListener(const char* name)
+      : path_(std::string("/tmp/moccd_notify_") + std::to_string(getpid()) + "_" + name) {
+    fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::snprintf(addr.sun_path, sizeof addr.sun_path, "%s", path_.c_str());
+    std::remove(path_.c_str());
+    CHECK(bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
+    timeval tv{0, 20000};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    setenv("NOTIFY_SOCKET", path_.c_str(), 1);
+    thread_ = std::thread([this] { read_loop(); });
+  }
+  ~NotifyListener() { stop(); }
+  void stop() {
+    if (!thread_.joinable()) return;
+    quit_.store(true);
+    thread_.join();
+    unsetenv("NOTIFY_SOCKET");
+    close(fd_);
+    std::remove(path_.c_str());
+  }
+  std::atomic<int> ready{0}, watchdog{0}, status{0}, stopping{0};
+
+ private:
+  void read_loop() {
+    char buf[512];
+    while (!quit_.load()) {
+      const ssize_t n = recv(fd_, buf, sizeof buf - 1, 0);
+      if (n <= 0) continue;
+      buf[n] = '\0';
+      if (std::strcmp(buf, "READY=1") == 0) ++ready;
+      if (std::strcmp(buf, "WATCHDOG=1") == 0) ++watchdog;
+      if (std::strncmp(buf, "STATUS=frames=", 14) == 0) ++status;
+      if (std::strcmp(buf, "STOPPING=1") == 0) ++stopping;
+    }
+  }
+  std::string path_;
+  int fd_ = -1;
+  std::atomic<bool> quit_{false};
+  std::thread thread_;
+};
+
+}  // namespace
+
+// Threads allocate and free in other threads than the test's: CppUTest's leak table is not
+// thread-safe, so its new/delete bookkeeping is off for this group (the heap counter still counts).
+TEST_GROUP(DaemonPipeline) {
+  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
+  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+};
+
+TEST(DaemonPipeline, EveryFrameInOrderAndNoHeapInTheSteadyState) {
+  Fixture fx;
+  fx.init("heap", Pacing::kLockstep, true);
+  // A notify socket is present so that the keep-alive and status path really sends.
+  NotifyListener listener("heap");
+  SystemdNotifier notifier;
+  notifier.init();
+
+  CHECK_TEXT(ok(fx.pipeline->start(fx.error)), fx.error.c_str());
+  // Warm-up: the first frames (first reads, first fits) may touch lazily allocated state.
+  while (fx.pipeline->snapshot().poses_published < 5 && !fx.pipeline->finished()) sleep_ms(1);
+  CHECK(!fx.pipeline->finished());
+  std::uint64_t allocations = 0;
+  {
+    test::HeapCounter heap;
+    char line[512];
+    while (!fx.pipeline->finished()) {
+      fx.controller.drain();
+      fx.pipeline->format_status(line, sizeof line);
+      notifier.status(line);
+      if (fx.pipeline->alive()) notifier.watchdog();
+      sleep_ms(2);
+    }
+    allocations = heap.allocations();
+  }
+  fx.pipeline->join();
+  listener.stop();
+  fx.controller.drain();
+
+  LONGS_EQUAL(0, allocations);
+  CHECK(notifier.sent() > 0);
+  CHECK(listener.status.load() > 0);
+  const PipelineSnapshot s = fx.pipeline->snapshot();
+  UNSIGNED_LONGLONGS_EQUAL(kFrames, s.frames_captured);
+  UNSIGNED_LONGLONGS_EQUAL(kFrames, s.frames_tracked);
+  UNSIGNED_LONGLONGS_EQUAL(0, s.frames_dropped);
+  UNSIGNED_LONGLONGS_EQUAL(kFrames, s.poses_published);
+  UNSIGNED_LONGLONGS_EQUAL(kFrames, s.latency.count);
+  UNSIGNED_LONGLONGS_EQUAL(kFrames + 1 + s.alerts_sent, s.sequence);
+  UNSIGNED_LONGLONGS_EQUAL(s.sequence, fx.controller.accepted);
+  UNSIGNED_LONGLONGS_EQUAL(fx.controller.accepted, fx.controller.in_order);
+  UNSIGNED_LONGLONGS_EQUAL(kFrames, fx.controller.frames_in_order);
+  UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
+  UNSIGNED_LONGLONGS_EQUAL(0, fx.controller.verifier.rejected());
+  CHECK(s.latency.median_ms > 0);
+  CHECK(s.latency.median_ms <= s.latency.p99_ms);
+  CHECK(s.latency.p99_ms <= s.latency.max_ms);
+}
+
+TEST(DaemonPipeline, ServiceLoopKeepsTheWatchdogFedAndStopsOnRequest) {
+  Fixture fx;
+  fx.init("service", Pacing::kRecordedRate, false);
+  NotifyListener listener("service");
+  setenv("WATCHDOG_USEC", "100000", 1);  // 100 ms: a keep-alive every 50 ms
+  SystemdNotifier notifier;
+  notifier.init();
+  CHECK_TEXT(ok(fx.pipeline->start(fx.error)), fx.error.c_str());
+  notifier.ready();
+  FILE* log = std::fopen("/dev/null", "w");
+  // 40 frames at 25 fps: 1.6 s of replay, the service loop ticks every 50 ms.
+  run_service(*fx.pipeline, notifier, -1, 200, log);
+  std::fclose(log);
+  listener.stop();
+  unsetenv("WATCHDOG_USEC");
+  LONGS_EQUAL(1, listener.ready.load());
+  LONGS_EQUAL(1, listener.stopping.load());
+  CHECK(listener.status.load() >= 4);     // every 200 ms over about 1.6 s
+  CHECK(listener.watchdog.load() >= 20);  // every 50 ms over about 1.6 s
+  fx.controller.drain();
+  UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
+  CHECK(fx.controller.frames_in_order > 0);
+}
