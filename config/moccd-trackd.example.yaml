@@ -26,8 +26,12 @@ file:
   # kinds: drop, missing, black, saturated, noise, stripes, freeze, timestamp_offset (value ns),
   #        delay (value us); camera -1 hits every camera; last_frame -1: to the end
 
-# Calibration of the cameras (rig.yaml of the sequence format; see docs/integration.md for
-# converting OpenCV and Kalibr calibrations).
+# Calibration of the cameras, in camera order (docs/integration.md). rig_format:
+#   rig_yaml  the project's rig.yaml (dataset-format.md)
+#   kalibr    a Kalibr camchain.yaml; camera 0 defines the world frame
+#   opencv    one OpenCV FileStorage file per camera: rig: [cam0.yml, cam1.yml, cam2.yml], with
+#             opencv_board_view: N, the calibration view whose board defines the world frame
+rig_format: rig_yaml
 rig: /etc/moccd/rig.yaml
 
 # The person at the station: forearm (elbow p1 to wrist p2) and hand (wrist to fingertip) lengths.

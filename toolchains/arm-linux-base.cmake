@@ -18,5 +18,8 @@ set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
 set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
 set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 
-# ctest runs the target's test binaries on the build host through qemu user-mode emulation.
-set(CMAKE_CROSSCOMPILING_EMULATOR ${MOCCD_QEMU} -L /usr/${MOCCD_TARGET_TRIPLE})
+# ctest runs the target's test binaries on the build host through qemu user-mode emulation. The
+# loader under -L is the cross toolchain's; LD_LIBRARY_PATH makes it take the C library of the same
+# build, not the multiarch one in /lib/<triple> (a mismatched pair hangs in the first pthread_create).
+set(CMAKE_CROSSCOMPILING_EMULATOR ${MOCCD_QEMU} -L /usr/${MOCCD_TARGET_TRIPLE}
+    -E LD_LIBRARY_PATH=/usr/${MOCCD_TARGET_TRIPLE}/lib)

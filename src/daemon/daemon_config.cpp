@@ -252,7 +252,8 @@ void read_tracker(Reader& r, const YAML::Node& node, DaemonConfig& c) {
 
 void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
   r.known_keys(root, "",
-               {"version", "hal", "file", "v4l2", "libcamera", "rig", "person", "initial_pose",
+               {"version", "hal", "file", "v4l2", "libcamera", "rig", "rig_format", "opencv_board_view",
+                "person", "initial_pose",
                 "tracker", "output", "health"});
   if (!root["version"] || r.integer(root["version"], "version", 1, 1000) != 1)
     r.fail("version", "must be 1");
@@ -299,7 +300,28 @@ void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
     }
   }
   if (root["libcamera"]) r.fail("libcamera", "this build has no libcamera backend");
-  if (root["rig"]) r.path(root["rig"], "rig", c.rig_file, sizeof c.rig_file);
+  if (const YAML::Node f = root["rig_format"]) {
+    const std::string v = r.text(f, "rig_format");
+    if (v == "rig_yaml") c.rig_format = RigFormat::kRigYaml;
+    else if (v == "opencv") c.rig_format = RigFormat::kOpenCv;
+    else if (v == "kalibr") c.rig_format = RigFormat::kKalibr;
+    else r.fail("rig_format", "must be rig_yaml, opencv or kalibr");
+  }
+  if (const YAML::Node rig = root["rig"]) {
+    if (c.rig_format == RigFormat::kOpenCv) {
+      if (!rig.IsSequence() || rig.size() < 1 || rig.size() > static_cast<std::size_t>(capacity::kMaxCameras))
+        r.fail("rig", "with rig_format opencv: a list of 1 to 3 files, one per camera");
+      c.opencv_file_count = static_cast<int>(rig.size());
+      for (std::size_t i = 0; i < rig.size(); ++i)
+        r.path(rig[i], "rig", c.opencv_files[i], sizeof c.opencv_files[i]);
+      c.rig_file[0] = '\0';
+      std::snprintf(c.rig_file, sizeof c.rig_file, "%s", c.opencv_files[0]);
+    } else {
+      r.path(rig, "rig", c.rig_file, sizeof c.rig_file);
+    }
+  }
+  if (root["opencv_board_view"])
+    c.opencv_board_view = r.integer(root["opencv_board_view"], "opencv_board_view", -1, 10000);
   if (const YAML::Node p = root["person"]) {
     r.known_keys(p, "person", {"forearm_length", "hand_length"});
     if (!p["forearm_length"] || !p["hand_length"])

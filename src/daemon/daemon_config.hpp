@@ -24,6 +24,13 @@ enum class Pacing {
   kFreeRun,       // frames come as fast as files are read; busy-tracker frames drop
 };
 
+// Calibration file formats the sensor head's rig may come in (moccd/io/rig_io.hpp).
+enum class RigFormat {
+  kRigYaml,  // the project's rig.yaml
+  kOpenCv,   // one OpenCV FileStorage file per camera; the board of one view is the world
+  kKalibr,   // a Kalibr camchain.yaml; camera 0 is the world
+};
+
 inline constexpr std::size_t kMaxConfigFileBytes = 64 * 1024;
 inline constexpr int kMaxAddressLength = 63;
 
@@ -40,7 +47,11 @@ struct DaemonConfig {
   hal::V4l2CaptureConfig v4l2;
 
   // The sensor head's calibration and person; a replay takes them from the sequence instead.
-  char rig_file[capacity::kMaxPathLength] = {};
+  RigFormat rig_format = RigFormat::kRigYaml;
+  char rig_file[capacity::kMaxPathLength] = {};  // rig.yaml or camchain.yaml
+  int opencv_file_count = 0;                     // OpenCV: one file per camera, in camera order
+  char opencv_files[capacity::kMaxCameras][capacity::kMaxPathLength] = {};
+  int opencv_board_view = 0;                     // OpenCV: the view whose board defines the world
   bool have_person = false;
   PersonDimensions person{0, 0};
   bool have_initial_pose = false;

@@ -171,6 +171,20 @@ TEST(DaemonConfig, ValuesOutOfRangeAreNamed) {
   STRCMP_CONTAINS("version", error.c_str());
 }
 
+TEST(DaemonConfig, RigFormats) {
+  CHECK(ok(load_text("version: 1\nrig_format: opencv\nrig: [/c/a.yml, /c/b.yml]\nopencv_board_view: 3\n",
+                     config, error)));
+  CHECK(config.rig_format == RigFormat::kOpenCv);
+  LONGS_EQUAL(2, config.opencv_file_count);
+  STRCMP_EQUAL("/c/b.yml", config.opencv_files[1]);
+  LONGS_EQUAL(3, config.opencv_board_view);
+  CHECK(ok(load_text("version: 1\nrig_format: kalibr\nrig: /c/camchain.yaml\n", config, error)));
+  CHECK(config.rig_format == RigFormat::kKalibr);
+  STRCMP_EQUAL("/c/camchain.yaml", config.rig_file);
+  CHECK(!ok(load_text("version: 1\nrig_format: matlab\n", config, error)));
+  STRCMP_CONTAINS("rig_format", error.c_str());
+}
+
 TEST(DaemonConfig, SyntaxErrorsGiveTheLine) {
   LONGS_EQUAL(static_cast<int>(Status::kFormatError),
               static_cast<int>(load_text("version: 1\ntracker: [\n", config, error)));

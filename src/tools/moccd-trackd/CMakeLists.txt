@@ -1,2 +1,18 @@
 # The sensor head's tracking daemon.
 moccd_folder_executable(${CMAKE_CURRENT_SOURCE_DIR} LIBS moccd_daemon)
+
+# End-to-end tests (tests/daemon_e2e, shell scripts over 127.0.0.1): on the host the daemon against
+# the receiver; in the aarch64 build the package through scripts/flash.sh into a root file system,
+# run there under qemu.
+if(MOCCD_BUILD_TESTS AND TARGET moccd-recv)
+  set(e2e ${PROJECT_SOURCE_DIR}/tests/daemon_e2e)
+  if(NOT CMAKE_CROSSCOMPILING)
+    add_test(NAME moccd_trackd_end_to_end
+             COMMAND bash ${e2e}/host_end_to_end.sh $<TARGET_FILE:moccd-trackd> $<TARGET_FILE:moccd-recv>)
+    set_tests_properties(moccd_trackd_end_to_end PROPERTIES TIMEOUT 300)
+  elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+    add_test(NAME moccd_trackd_flash_rootfs
+             COMMAND bash ${e2e}/flash_rootfs.sh ${PROJECT_BINARY_DIR} ${CMAKE_CROSSCOMPILING_EMULATOR})
+    set_tests_properties(moccd_trackd_flash_rootfs PROPERTIES TIMEOUT 600)
+  endif()
+endif()

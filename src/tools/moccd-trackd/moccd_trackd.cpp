@@ -144,7 +144,19 @@ int main(int argc, char** argv) {
     source = std::move(capture);
   } else {
     std::string why;
-    if (!ok(load_rig(config->rig_file, *rig, why))) return fail("rig", why.c_str());
+    Status rig_status = Status::kOk;
+    switch (config->rig_format) {
+      case RigFormat::kRigYaml: rig_status = load_rig(config->rig_file, *rig, why); break;
+      case RigFormat::kKalibr: rig_status = import_kalibr_camchain(config->rig_file, *rig, why); break;
+      case RigFormat::kOpenCv: {
+        OpenCvImportOptions import;
+        import.board_view = config->opencv_board_view;
+        for (int c = 0; c < config->opencv_file_count && ok(rig_status); ++c)
+          rig_status = import_opencv_calibration(config->opencv_files[c], *rig, why, import);
+        break;
+      }
+    }
+    if (!ok(rig_status)) return fail("rig", why.c_str());
     source = std::make_unique<hal::V4l2Capture>(config->v4l2);
     live_timestamps = true;  // V4L2 timestamps are CLOCK_MONOTONIC
   }
