@@ -11,10 +11,11 @@
 # The target keeps the installed package as /var/cache/moccd/moccd-trackd_current.deb and the one
 # before as moccd-trackd_previous.deb (docs/integration.md: rolling back).
 set -euo pipefail
-cd "$(dirname "$0")/.."
+script="$(realpath "$0")"
+cd "$(dirname "$script")/.."
 
 if [ $# -ne 1 ] || [ "$1" = "--help" ]; then
-  sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,12p' "$script" | sed 's/^# \{0,1\}//'
   [ $# -eq 1 ] && exit 0 || exit 2
 fi
 target="$1"

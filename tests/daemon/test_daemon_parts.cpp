@@ -1,5 +1,7 @@
 // The daemon's parts on their own: rings, latency figures, configuration errors, destinations,
 // session numbers, and the systemd notification protocol against a socket the test owns.
+// Built with the daemon: src/daemon is left out of trees without the tracker.
+#if __has_include("moccd/tracker.hpp")
 #include <arpa/inet.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -312,3 +314,5 @@ TEST(SystemdNotifier, NoWatchdogOutsideSystemd) {
   UNSIGNED_LONGLONGS_EQUAL(0, notifier.sent());
   UNSIGNED_LONGLONGS_EQUAL(0, notifier.failed());
 }
+
+#endif  // __has_include("moccd/tracker.hpp")

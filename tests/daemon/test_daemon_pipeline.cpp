@@ -2,6 +2,8 @@
 // runs, the output thread sends the authenticated stream to a socket of the test on 127.0.0.1.
 // Checks: every frame published in order, no heap allocation in the steady state of all threads
 // (status lines and systemd notifications included), and the service loop's watchdog and status.
+// Built with the daemon: src/daemon is left out of trees without the tracker.
+#if __has_include("moccd/tracker.hpp")
 #include <arpa/inet.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -298,3 +300,5 @@ TEST(DaemonPipeline, ServiceLoopKeepsTheWatchdogFedAndStopsOnRequest) {
   UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
   CHECK(fx.controller.frames_in_order > 0);
 }
+
+#endif  // __has_include("moccd/tracker.hpp")

@@ -1,4 +1,7 @@
-# The sensor head's tracking daemon.
+# The sensor head's tracking daemon (needs the moccd_daemon library, see src/daemon).
+if(NOT TARGET moccd_daemon)
+  return()
+endif()
 moccd_folder_executable(${CMAKE_CURRENT_SOURCE_DIR} LIBS moccd_daemon)
 
 # End-to-end tests (tests/daemon_e2e, shell scripts over 127.0.0.1): on the host the daemon against
