@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Renders the benchmark suite with moccd-render: one folder per sequence in the shared format
+# (docs: dataset-format.md), each with a contact sheet (contact_sheet.png).
+#
+# Usage: scripts/make-benchmark.sh [--short] [--labels] [OUT_DIR]
+#   (default)  the standard suite: 14 sequences x 120 image triples, into out/benchmark
+#   --short    the CI suite: 3 sequences x 30 triples, into out/benchmark-short
+#   --labels   also write label masks (labels/camN/NNNNNN.pgm)
+#   OUT_DIR    where to write instead of the default
+# A sequence already complete in OUT_DIR (its completion marker and its last frame of every
+# camera exist) is kept; anything else there (a half-written sequence) is rendered again.
+# MOCCD_RENDER may name the moccd-render binary; otherwise the host build's is used (built here
+# when missing). Rendering uses up to 2 threads.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
+
+suite=standard
+out=""
+extra=()
+for arg in "$@"; do
+  case "$arg" in
+    --short) suite=short ;;
+    --labels) extra+=(--labels) ;;
+    -h|--help) usage; exit 0 ;;
+    -*) echo "make-benchmark: unknown option $arg" >&2; usage >&2; exit 2 ;;
+    *) out="$arg" ;;
+  esac
+done
+if [ -z "$out" ]; then
+  out=out/benchmark
+  [ "$suite" = short ] && out=out/benchmark-short
+fi
+
+renderer=${MOCCD_RENDER:-build/host/src/tools/moccd-render/moccd-render}
+if [ ! -x "$renderer" ]; then
+  echo "make-benchmark: building moccd-render"
+  cmake --preset host > /dev/null
+  cmake --build --preset host --target moccd-render -j 2
+fi
+
+complete() {  # complete DIR FRAMES
+  local dir=$1 frames=$2 last cam
+  [ -f "$dir/COMPLETE" ] && [ -f "$dir/contact_sheet.png" ] || return 1
+  last=$(printf '%06d.pgm' $((frames - 1)))
+  for cam in "$dir"/cam*/; do
+    [ -f "$cam$last" ] || return 1
+  done
+  [ -d "$dir/cam0" ]
+}
+
+mkdir -p "$out"
+start=$(date +%s)
+rendered=0
+kept=0
+while read -r name frames; do
+  dir="$out/$name"
+  if complete "$dir" "$frames"; then
+    echo "$name: complete, kept"
+    kept=$((kept + 1))
+    continue
+  fi
+  rm -rf "$dir"
+  "$renderer" --suite "$suite" --sequence "$name" --out "$dir" ${extra[@]+"${extra[@]}"}
+  rendered=$((rendered + 1))
+done < <("$renderer" --list --suite "$suite")
+echo "make-benchmark: suite '$suite' in $out: $rendered rendered, $kept kept, $(($(date +%s) - start)) s"

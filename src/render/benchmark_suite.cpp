@@ -1,0 +1,83 @@
+#include "render/benchmark_suite.hpp"
+
+namespace moccd {
+namespace render {
+namespace {
+
+using C = HandConfiguration;
+using M = MotionKind;
+
+struct Entry {
+  const char* name;
+  M motion;
+  C configuration;
+  int person;
+  double distance;
+};
+
+// Every configuration, motion and person appears several times; distances cover 0.85-1.75 m.
+const Entry kStandard[] = {
+    {"s01_screw_fist", M::kScrew, C::kFist, 0, 0.90},
+    {"s02_screw_wrench", M::kScrew, C::kWrench, 1, 1.05},
+    {"s03_screw_outstretched", M::kScrew, C::kOutstretched, 2, 1.35},
+    {"s04_screw_wrench", M::kScrew, C::kWrench, 3, 1.60},
+    {"s05_depth_outstretched", M::kDepth, C::kOutstretched, 0, 1.00},
+    {"s06_depth_fist", M::kDepth, C::kFist, 1, 1.45},
+    {"s07_depth_cup", M::kDepth, C::kCup, 2, 0.85},
+    {"s08_depth_pointing", M::kDepth, C::kPointing, 3, 1.20},
+    {"s09_lateral_outstretched", M::kLateral, C::kOutstretched, 1, 1.75},
+    {"s10_lateral_cup", M::kLateral, C::kCup, 0, 1.25},
+    {"s11_lateral_fist", M::kLateral, C::kFist, 3, 0.95},
+    {"s12_lateral_wrench", M::kLateral, C::kWrench, 2, 1.50},
+    {"s13_pointing_pointing", M::kPointing, C::kPointing, 0, 1.15},
+    {"s14_pointing_outstretched", M::kPointing, C::kOutstretched, 2, 1.65},
+};
+
+SequenceSpec spec_of(const Entry& e, int index, int frames) {
+  SequenceSpec s;
+  s.name = e.name;
+  s.motion = e.motion;
+  s.configuration = e.configuration;
+  s.person = e.person;
+  s.distance = e.distance;
+  s.frames = frames;
+  s.fps = 15;
+  s.seed = 1000 + static_cast<std::uint64_t>(index);
+  return s;
+}
+
+}  // namespace
+
+std::vector<SequenceSpec> standard_suite() {
+  std::vector<SequenceSpec> suite;
+  int i = 0;
+  for (const Entry& e : kStandard) suite.push_back(spec_of(e, ++i, 120));
+  return suite;
+}
+
+std::vector<SequenceSpec> short_suite() {
+  std::vector<SequenceSpec> suite;
+  int i = 0;
+  for (const Entry& e : kStandard) {
+    ++i;
+    const std::string name = e.name;
+    if (name == "s01_screw_fist" || name == "s07_depth_cup" || name == "s13_pointing_pointing") {
+      suite.push_back(spec_of(e, i, 30));
+    }
+  }
+  return suite;
+}
+
+bool suite_by_name(const std::string& name, std::vector<SequenceSpec>* suite) {
+  if (name == "standard") {
+    *suite = standard_suite();
+  } else if (name == "short") {
+    *suite = short_suite();
+  } else {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace render
+}  // namespace moccd

@@ -1,0 +1,324 @@
+// The renderer against the files it writes: determinism, the ground truth re-projected through the
+// written rig.yaml onto the rendered limb (label masks), the ground truth against the limb model's
+// convention, the coarse initialisation, and a replay of the result through the file HAL.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "file/file_capture.hpp"
+#include "heap_counter.hpp"
+#include "moccd/io/rig_io.hpp"
+#include "moccd/io/sequence.hpp"
+#include "moccd/limb_model.hpp"
+#include "render/actor.hpp"
+#include "render/persons.hpp"
+#include "render/sequence_renderer.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using moccd::GroundTruthRow;
+using moccd::Rig;
+using moccd::SequenceInfo;
+using moccd::Status;
+using moccd::Vec2;
+using moccd::Vec3;
+using moccd::render::HandConfiguration;
+using moccd::render::MotionKind;
+using moccd::render::SequenceSpec;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// Removes the rendered folders when the test binary ends.
+struct TempFolders {
+  std::vector<std::string> paths;
+  ~TempFolders() {
+    std::error_code ignored;
+    for (const std::string& p : paths) std::filesystem::remove_all(p, ignored);
+  }
+};
+TempFolders temp_folders = [] {
+  TempFolders t;
+  t.paths.reserve(8);
+  return t;
+}();
+
+// A fresh folder; `remember` ones are removed at exit (the others by the test that made them).
+std::string temp_dir(const char* tag, bool remember) {
+  std::string path = std::string("/tmp/moccd_render_test_") + std::to_string(::getpid()) + "_" + tag;
+  std::filesystem::remove_all(path);
+  if (remember) temp_folders.paths.push_back(path);
+  return path;
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+SequenceSpec small_spec(HandConfiguration configuration, MotionKind motion, int person, double distance) {
+  SequenceSpec spec;
+  spec.name = "test";
+  spec.configuration = configuration;
+  spec.motion = motion;
+  spec.person = person;
+  spec.distance = distance;
+  spec.frames = 3;
+  spec.fps = 4;  // frames far apart in time: three quite different poses
+  spec.seed = 77;
+  spec.resolution_scale = 0.5;
+  spec.labels = true;
+  spec.threads = 2;
+  return spec;
+}
+
+// The renderer's first use of OpenCV and yaml-cpp keeps static tables; rendered once before the
+// tests so that CppUTest's per-test leak detector does not report them.
+struct Rendered {
+  std::string dir;
+  bool ok = false;
+};
+Rendered render_once(const char* tag, const SequenceSpec& spec, bool remember = true) {
+  Rendered r;
+  r.dir = temp_dir(tag, remember);
+  std::string error;
+  r.ok = moccd::ok(moccd::render::render_sequence(spec, r.dir, nullptr, error));
+  if (!r.ok) std::fprintf(stderr, "render failed: %s\n", error.c_str());
+  return r;
+}
+
+const Rendered& fist_sequence() {
+  static const Rendered r = render_once("fist", small_spec(HandConfiguration::kFist, MotionKind::kScrew, 0, 0.9));
+  return r;
+}
+const Rendered& pointing_sequence() {
+  static const Rendered r =
+      render_once("pointing", small_spec(HandConfiguration::kPointing, MotionKind::kPointing, 2, 1.6));
+  return r;
+}
+const Rendered& cup_sequence() {
+  static const Rendered r = render_once("cup", small_spec(HandConfiguration::kCup, MotionKind::kDepth, 3, 1.2));
+  return r;
+}
+// yaml-cpp keeps tables built on first use: a first read here, not inside a test.
+bool warm_up_yaml(const std::string& dir) {
+  SequenceInfo info;
+  Rig rig;
+  std::vector<GroundTruthRow> truth;
+  std::string error;
+  return moccd::ok(moccd::load_sequence(dir, info, rig, error)) && moccd::ok(moccd::load_ground_truth(dir, truth, error));
+}
+const bool kWarm = fist_sequence().ok && pointing_sequence().ok && cup_sequence().ok && warm_up_yaml(cup_sequence().dir);
+
+struct Loaded {
+  SequenceInfo info;
+  Rig rig;
+  std::vector<GroundTruthRow> truth;
+};
+
+Loaded load(const std::string& dir) {
+  Loaded l;
+  std::string error;
+  CHECK_TEXT(moccd::ok(moccd::load_sequence(dir, l.info, l.rig, error)), error.c_str());
+  CHECK_TEXT(moccd::ok(moccd::load_ground_truth(dir, l.truth, error)), error.c_str());
+  return l;
+}
+
+// Labels found within `radius` pixels of a point (bit k set: label k seen).
+unsigned labels_near(const cv::Mat& labels, const Vec2& p, double radius) {
+  unsigned seen = 0;
+  for (int y = static_cast<int>(std::floor(p.y() - radius)); y <= static_cast<int>(std::ceil(p.y() + radius)); ++y) {
+    for (int x = static_cast<int>(std::floor(p.x() - radius)); x <= static_cast<int>(std::ceil(p.x() + radius)); ++x) {
+      if (x < 0 || y < 0 || x >= labels.cols || y >= labels.rows) continue;
+      if ((x - p.x()) * (x - p.x()) + (y - p.y()) * (y - p.y()) > radius * radius) continue;
+      seen |= 1u << labels.at<unsigned char>(y, x);
+    }
+  }
+  return seen;
+}
+
+constexpr unsigned kArm = (1u << moccd::render::kLabelUpperArm) | (1u << moccd::render::kLabelForearm) |
+                          (1u << moccd::render::kLabelHand);
+constexpr unsigned kForearmOrHand = (1u << moccd::render::kLabelForearm) | (1u << moccd::render::kLabelHand);
+constexpr unsigned kHand = 1u << moccd::render::kLabelHand;
+
+// Projects the ground truth through the written rig and counts the points that land on the limb.
+// p1 (elbow) must be on the arm, p2 (wrist) on the forearm or hand, p3 (a point of the hand's
+// surface) on the hand: within 1.5 pixels, the half width of an antialiased outline.
+int check_truth_on_limb(const std::string& dir, const Vec3& offset, int* checked) {
+  const Loaded l = load(dir);
+  int on_limb = 0;
+  *checked = 0;
+  for (const GroundTruthRow& row : l.truth) {
+    for (int c = 0; c < l.rig.camera_count; ++c) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/labels/cam%d/%06d.pgm", c, row.frame);
+      const cv::Mat labels = cv::imread(dir + name, cv::IMREAD_UNCHANGED);
+      CHECK_TEXT(!labels.empty(), name);
+      const Vec3 points[3] = {row.points.p1 + offset, row.points.p2 + offset, row.points.p3 + offset};
+      const unsigned wanted[3] = {kArm, kForearmOrHand, kHand};
+      for (int k = 0; k < 3; ++k) {
+        Vec2 pixel;
+        CHECK_TRUE(l.rig.cameras[c].project(points[k], &pixel) == moccd::Projection::kOk);
+        ++*checked;
+        if (labels_near(labels, pixel, 1.5) & wanted[k]) ++on_limb;
+      }
+    }
+  }
+  return on_limb;
+}
+
+}  // namespace
+
+TEST_GROUP(Renderer) {
+  void setup() override { CHECK_TRUE(kWarm); }
+};
+
+TEST(Renderer, GroundTruthReprojectsOntoTheRenderedLimbInEveryView) {
+  for (const Rendered* r : {&fist_sequence(), &pointing_sequence(), &cup_sequence()}) {
+    int checked = 0;
+    const int on_limb = check_truth_on_limb(r->dir, Vec3::Zero(), &checked);
+    LONGS_EQUAL(3 * 3 * 3, checked);  // 3 frames x 3 cameras x 3 points
+    LONGS_EQUAL(checked, on_limb);
+  }
+}
+
+TEST(Renderer, TheReprojectionCheckFailsForPointsOffTheLimb) {
+  // The same check with the points moved 10 cm up: most must fail, or it tests nothing (the
+  // elbow moved up may still lie on the upper arm).
+  int checked = 0;
+  const int on_limb = check_truth_on_limb(fist_sequence().dir, Vec3(0, -0.10, 0), &checked);
+  CHECK_TRUE(on_limb < checked / 2);
+}
+
+TEST(Renderer, GroundTruthFollowsTheLimbModelConvention) {
+  for (const Rendered* r : {&fist_sequence(), &pointing_sequence(), &cup_sequence()}) {
+    const Loaded l = load(r->dir);
+    LONGS_EQUAL(l.info.frames, static_cast<long>(l.truth.size()));
+    for (const GroundTruthRow& row : l.truth) {
+      DOUBLES_EQUAL(l.info.person.forearm_length, (row.points.p2 - row.points.p1).norm(), 1e-7);
+      DOUBLES_EQUAL(l.info.person.hand_length, (row.points.p3 - row.points.p2).norm(), 1e-7);
+      // phi of the truth, put through the tracker's limb model, gives the truth back.
+      const moccd::Phi phi = moccd::render::phi_of(row.points, 0.04, 0.035);
+      const moccd::LimbPoints p = moccd::limb_points(phi, l.info.person);
+      CHECK_TRUE((p.p1 - row.points.p1).norm() < 1e-7);
+      CHECK_TRUE((p.p2 - row.points.p2).norm() < 1e-6);
+      CHECK_TRUE((p.p3 - row.points.p3).norm() < 1e-6);
+    }
+  }
+}
+
+TEST(Renderer, InitIsCoarseButNotTheTruth) {
+  for (const Rendered* r : {&fist_sequence(), &pointing_sequence(), &cup_sequence()}) {
+    const Loaded l = load(r->dir);
+    const moccd::Phi truth = moccd::render::phi_of(l.truth[0].points, l.info.init(moccd::kR1), l.info.init(moccd::kR4));
+    const moccd::Phi& init = l.info.init;
+    const double offset = (init.head<3>() - truth.head<3>()).norm();
+    CHECK_TRUE(offset >= 0.02 - 1e-6 && offset <= 0.04 + 1e-6);
+    for (int i = moccd::kAlpha1; i <= moccd::kBeta2; ++i) {
+      const double d = std::abs(std::remainder(init(i) - truth(i), 2 * 3.14159265358979323846));
+      CHECK_TRUE(d >= 2 * kDeg - 1e-5 && d <= 5 * kDeg + 1e-5);
+    }
+    // Radii: 5-12 % from the actor's nominal radii, which are 3-6 cm for these persons.
+    CHECK_TRUE(init(moccd::kR1) > 0.03 && init(moccd::kR1) < 0.06);
+    CHECK_TRUE(init(moccd::kR4) > 0.025 && init(moccd::kR4) < 0.05);
+  }
+}
+
+TEST(Renderer, CoarseInitPerturbsByTheIntendedAmount) {
+  moccd::Phi truth;
+  truth << 0.1, -0.05, 1.2, 0.05, 1.7, 0.02, 1.65, 0.045, 0.035;
+  for (std::uint64_t seed = 1; seed < 50; ++seed) {
+    const moccd::Phi init = moccd::render::coarse_init(truth, seed);
+    const double offset = (init.head<3>() - truth.head<3>()).norm();
+    CHECK_TRUE(offset >= 0.02 - 1e-12 && offset <= 0.04 + 1e-12);
+    for (int i = moccd::kAlpha1; i <= moccd::kBeta2; ++i) {
+      const double d = std::abs(init(i) - truth(i));
+      CHECK_TRUE(d >= 2 * kDeg - 1e-12 && d <= 5 * kDeg + 1e-12);
+    }
+    for (int i = moccd::kR1; i <= moccd::kR4; ++i) {
+      const double ratio = std::abs(init(i) / truth(i) - 1);
+      CHECK_TRUE(ratio >= 0.05 - 1e-12 && ratio <= 0.12 + 1e-12);
+    }
+  }
+}
+
+TEST(Renderer, MeanDistanceIsTheRequestedOne) {
+  const Loaded l = load(cup_sequence().dir);
+  double mean = 0;
+  for (const GroundTruthRow& row : l.truth) mean += ((row.points.p1 + row.points.p2 + row.points.p3) / 3).norm();
+  DOUBLES_EQUAL(1.2, mean / l.truth.size(), 0.005);
+}
+
+TEST(Renderer, SameSeedSameBytesWhateverTheThreadCount) {
+  SequenceSpec spec = small_spec(HandConfiguration::kFist, MotionKind::kScrew, 0, 0.9);
+  spec.threads = 1;
+  const Rendered again = render_once("fist_again", spec, false);
+  CHECK_TRUE(again.ok);
+  for (const char* file : {"/rig.yaml", "/sequence.yaml", "/groundtruth.csv", "/timestamps.csv", "/cam0/000000.pgm",
+                           "/cam1/000001.pgm", "/cam2/000002.pgm", "/labels/cam2/000001.pgm"}) {
+    const std::string a = file_bytes(fist_sequence().dir + file), b = file_bytes(again.dir + file);
+    CHECK_TEXT(!a.empty(), file);
+    CHECK_TEXT(a == b, file);
+  }
+  spec.seed = 78;
+  spec.frames = 1;
+  const Rendered other = render_once("fist_other", spec, false);
+  CHECK_TRUE(other.ok);
+  CHECK_FALSE(file_bytes(fist_sequence().dir + "/cam0/000000.pgm") == file_bytes(other.dir + "/cam0/000000.pgm"));
+  std::filesystem::remove_all(again.dir);
+  std::filesystem::remove_all(other.dir);
+}
+
+TEST(Renderer, ImagesLookLikeCameraImages) {
+  // Not blank, not saturated, with noise: neighbouring pixels of a flat area differ.
+  const cv::Mat image = cv::imread(fist_sequence().dir + "/cam1/000002.pgm", cv::IMREAD_UNCHANGED);
+  CHECK_EQUAL(320, image.cols);
+  CHECK_EQUAL(240, image.rows);
+  double lo, hi;
+  cv::minMaxLoc(image, &lo, &hi);
+  CHECK_TRUE(lo < 40 && hi > 180);
+  const double m = cv::mean(image)[0];
+  CHECK_TRUE(m > 60 && m < 190);
+  const cv::Mat labels = cv::imread(fist_sequence().dir + "/labels/cam1/000002.pgm", cv::IMREAD_UNCHANGED);
+  int limb = 0;
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) limb += labels.at<unsigned char>(y, x) >= 2 ? 1 : 0;
+  CHECK_TRUE(limb > 1000);  // the arm covers a fair part of the view at 0.9 m
+}
+
+TEST(Renderer, FileHalReplaysTheRenderedSequenceWithoutHeap) {
+  moccd::hal::FileCaptureConfig config;
+  config.sequence_dir = cup_sequence().dir;
+  moccd::hal::FileCapture capture(config);
+  CHECK_TEXT(moccd::ok(capture.start()), capture.last_error().c_str());
+  const cv::Mat reference = cv::imread(cup_sequence().dir + "/cam2/000001.pgm", cv::IMREAD_UNCHANGED);
+  int frames = 0;
+  bool matches = false;
+  {
+    moccd::test::HeapCounter heap;
+    const moccd::hal::FrameSet* set = nullptr;
+    while (capture.acquire(&set, 100) == Status::kOk) {
+      CHECK_EQUAL(3, set->present_count());
+      if (set->frame_index == 1) {
+        matches = set->cameras[2].image.at(17, 33) == reference.at<unsigned char>(33, 17) &&
+                  set->cameras[2].image.at(300, 200) == reference.at<unsigned char>(200, 300);
+      }
+      ++frames;
+      capture.release(set);
+    }
+    LONGS_EQUAL(0, heap.allocations());
+  }
+  LONGS_EQUAL(3, frames);
+  CHECK_TRUE(matches);
+  CHECK_TRUE(capture.stats().errors == 0);
+}
