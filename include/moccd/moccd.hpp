@@ -1,0 +1,135 @@
+// The Multiocular Contracting Curve Density estimator (paper section 3.2, Algorithm 1).
+//
+// Given up to capacity::kMaxCameras calibrated grey-scale images and a Gaussian prior on phi, it fits
+// the projected hand-forearm contour to all images at once: per camera, local grey-value statistics
+// of both sides of the curve (Hanek and Beetz's CCD); then one Gauss-Newton step over the data terms
+// of every camera and the prior (Eq. 3); then the covariance contracts and the window shrinks.
+//
+// All storage lives inside the object, sized by capacity.hpp; fit() never allocates.
+#pragma once
+
+#include <cstdint>
+
+#include "moccd/capacity.hpp"
+#include "moccd/contour.hpp"
+#include "moccd/image.hpp"
+#include "moccd/limb_model.hpp"
+#include "moccd/moccd_params.hpp"
+#include "moccd/rig.hpp"
+#include "moccd/status.hpp"
+#include "moccd/types.hpp"
+
+namespace moccd {
+
+// Why a fit is not usable. kNone means it converged or ran out of iterations with a sane result.
+enum class FitFailure : std::uint8_t {
+  kNone = 0,
+  kNoCameras,           // no camera had an image this frame
+  kContourOutside,      // too few sample points fall inside any image
+  kDegenerateGeometry,  // the model cannot be projected (limb at a camera, behind it, ...)
+  kDegenerateHessian,   // the normal equations could not be factorised
+  kNoImageInformation,  // the images do not constrain phi (flat, or no contrast across the curve)
+  kSaturated,           // too many pixels near the curve are clipped
+  kNonFinite,           // a non-finite number appeared in the input or the iteration
+  kBadPrior,            // the prior covariance is not positive definite
+};
+const char* fit_failure_name(FitFailure failure);
+
+struct MoccdResult {
+  Phi mean = Phi::Zero();     // m_phi
+  PhiCov cov = PhiCov::Zero();  // Sigma_phi
+  int iterations = 0;
+  bool converged = false;     // the step fell below the threshold before max_iterations
+  FitFailure failure = FitFailure::kNone;
+  bool usable() const { return failure == FitFailure::kNone; }
+
+  // Quality figures for the Winner-Takes-All (each defined where it is computed, in moccd.cpp).
+  Real confirmation = 0;  // share of valid sample points whose local edge sits on the curve, 0..1
+  Real separation = 0;    // mean Fisher separation of the two sides' grey values along the curve
+  Real cost = 0;          // -2 ln of the posterior at the final mean (data terms + prior)
+  Real information = 0;   // trace(H_data * Sigma_prior): how much the images constrain phi
+
+  std::uint8_t camera_mask = 0;  // bit c set: camera c contributed to the fit
+  int cameras_used = 0;
+  int valid_samples[capacity::kMaxCameras] = {};
+  int saturated_pixels = 0;
+};
+
+class Moccd {
+ public:
+  // Init only: validates the parameters and sizes the work. The person's lengths are fixed for a
+  // track (paper: only forearm and hand lengths and a coarse pose are given).
+  Status configure(const MoccdParams& params, const PersonDimensions& person, Message& error);
+
+  // One MOCCD fit. images[c] is camera c's image this frame; an invalid view (pixels == nullptr)
+  // leaves the camera out of the sum. Never allocates, never returns NaN: a failed fit says why.
+  const MoccdResult& fit(const Rig& rig, const ImageView images[], const Phi& prior_mean,
+                         const PhiCov& prior_cov);
+
+  // Diagnostics for tests and tools: the data part of the normal equations at `at` (gradient and
+  // Gauss-Newton Hessian of half the data cost), and the data cost with everything but the curve
+  // position frozen at that evaluation (see frozen_data_cost in moccd.cpp).
+  struct Linearisation {
+    Real cost = 0;
+    Phi gradient = Phi::Zero();
+    PhiCov hessian = PhiCov::Zero();
+  };
+  FitFailure linearise(const Rig& rig, const ImageView images[], const Phi& at, const PhiCov& cov,
+                       Linearisation& out);
+  Real frozen_data_cost(const Rig& rig, const Phi& at) const;
+
+  const MoccdResult& result() const { return result_; }
+  const MoccdParams& params() const { return params_; }
+  const CameraContour& contour(int camera) const { return contours_[camera]; }
+
+ private:
+  // Grey-value statistics of both sides at one sample point (Hanek's local statistics).
+  struct SideStats {
+    bool valid;              // both sides had pixels
+    Real mean_out, mean_in;  // side 1 (out of the silhouette, d > 0) and side 2 (the limb)
+    Real var_out, var_in;
+  };
+  // Raw weighted moments of one side at one sample point, before smoothing along the curve.
+  struct Moments {
+    Real w, wi, wii;
+  };
+  // What one camera contributes to the normal equations in one iteration.
+  struct CameraTerms {
+    PhiCov hessian;
+    Phi gradient;  // of -ln p (data part), at the current mean
+    Real cost;
+    int valid_samples;
+    int saturated;
+    int pixels;
+  };
+
+  static int camera_count(const Rig& rig);
+  FitFailure evaluate(const Rig& rig, const ImageView images[], const Phi& mean, const PhiCov& cov);
+  bool sample_normals(int camera, const ImageView& image, const PhiCov& cov);
+  void local_statistics(int camera);
+  void accumulate(int camera, CameraTerms& terms) const;
+  Real confirmation_of(int camera) const;
+  Real separation_of(int camera) const;
+  void clamp_to_model_range(Phi& phi) const;
+
+  MoccdParams params_;
+  PersonDimensions person_{};
+  LimbContour limb_;
+  MoccdResult result_;
+
+  CameraContour contours_[capacity::kMaxCameras];
+  // Per sample point: uncertainty along the normal (px), window half-length (samples), and the
+  // sampled grey values (normalised to 0..1; negative = outside the image or saturated).
+  Real sigma_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
+  int half_window_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
+  float profile_[capacity::kMaxCameras][capacity::kMaxSamplePoints]
+                [capacity::kMaxPixelsPerNormal];
+  Moments moments_[2][capacity::kMaxSamplePoints];
+  SideStats stats_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
+  bool camera_active_[capacity::kMaxCameras] = {};
+  PhiCov data_hessian_ = PhiCov::Zero();
+  Phi data_gradient_ = Phi::Zero();
+  Real data_cost_ = 0;
+};
+
+}  // namespace moccd

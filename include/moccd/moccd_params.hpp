@@ -1,0 +1,88 @@
+// Every tuning parameter of the MOCCD, with its default and the reason for it. The loop uses no
+// other constants. Grey values are normalised to 0..1 (divided by the image's max_value), lengths
+// along the normal are in pixels, angles in radians, lengths in metres.
+#pragma once
+
+#include "moccd/types.hpp"
+
+namespace moccd {
+
+struct MoccdParams {
+  // Sample points along the projected contour of each camera. 48 over a curve of some 600 to 900 px
+  // (a forearm and hand at 0.85 to 1.75 m in VGA) is one every 12 to 20 px: dense enough that the
+  // smoothed statistics stay local, sparse enough to keep a fit well under a millisecond.
+  int samples_per_camera = 48;
+
+  // Pixels are sampled along each normal at this spacing (bilinear interpolation).
+  Real pixel_step = 1.0;
+
+  // Window along the normal: half-length h = min(max_half_window, sqrt(2 gamma2) sigma_hat), the
+  // distance at which Hanek's distance weight reaches zero. It shrinks as Sigma contracts.
+  int max_half_window = 40;  // px; 2 h + 1 <= capacity::kMaxPixelsPerNormal
+  int min_half_window = 4;   // px; keeps a few pixels of each side even when Sigma is tiny
+
+  // Uncertainty of the curve along the normal, sigma = sqrt(n^T J Sigma J^T n), is clamped to this
+  // range: below 0.5 px the erf assignment is sharper than the optics (blur, antialiasing).
+  Real min_sigma_px = 0.5;
+  Real max_sigma_px = 20.0;
+
+  // Hanek and Beetz (IJCV 2004): gamma1 = 0.5 keeps only pixels confidently on a side for its
+  // statistics; gamma2 = 4 cuts the distance weight; sigma_hat = gamma3 sigma + gamma4 widens the
+  // statistics window beyond the uncertainty so both sides have enough pixels (gamma3 = 4 as in
+  // the public CCD implementations). gamma4 = 2 px keeps the window from collapsing at the end of
+  // a fit; more would let the inner window cross a forearm only 20 px wide at 1.75 m.
+  Real gamma1 = 0.5;
+  Real gamma2 = 4.0;
+  Real gamma3 = 4.0;
+  Real gamma4 = 2.0;  // px
+
+  // Smoothing of the local moments along the curve: exponential kernel over neighbouring sample
+  // points, exp(-|i - j| / smoothing_samples), truncated at 3 scales. Hanek's "self-adapting
+  // separation criterion": local enough for changing background, stable against single clutter.
+  Real smoothing_samples = 1.5;
+
+  // Regularising variance added to each side's variance (normalised grey units squared): sensor
+  // noise of about 1 % of full scale, so a perfectly flat side does not give an infinite weight.
+  Real variance_floor = 1e-4;
+
+  // Covariance contraction Sigma <- c Sigma + (1 - c) H^-1 (Hanek: c = 0.25).
+  Real contraction = 0.25;
+
+  // Iterations: stop when the step is small relative to the covariance, sqrt(dm^T Sigma^-1 dm) <
+  // step_tolerance, after at least min_iterations; stop anyway after max_iterations.
+  int min_iterations = 3;
+  int max_iterations = 20;
+  Real step_tolerance = 0.05;
+
+  // A Gauss-Newton step longer than this (Mahalanobis, under the current Sigma) is shortened to
+  // it: far from the optimum the linearisation overshoots.
+  Real max_step_mahalanobis = 2.0;
+
+  // A camera takes part only with at least this many valid sample points; a fit needs this many in
+  // total, or the contour is deemed outside the images.
+  int min_valid_samples_per_camera = 8;
+  int min_valid_samples_total = 12;
+
+  // Pixels at or above this share of full scale are clipped: they are left out of the statistics.
+  // A fit fails as saturated when more than max_saturated_share of its window pixels are clipped.
+  Real saturation_level = 0.995;
+  Real max_saturated_share = 0.5;
+
+  // The images must add at least this much information, trace(H_data * Sigma_prior), or the fit
+  // reports that they do not constrain phi (a flat or contrast-free view).
+  Real min_information = 1.0;
+
+  // Confirmation measurement: a sample point confirms the fit when the best step edge along its
+  // normal lies within confirm_tolerance_px of the curve and explains the profile better than a
+  // single grey level by at least confirm_min_gain (log-likelihood ratio per pixel).
+  Real confirm_tolerance_px = 1.5;
+  int confirm_search_px = 8;
+  Real confirm_min_gain = 0.1;
+
+  // Physical range of the radii in phi (metres): a wrist narrower than 1.5 cm or an elbow wider than
+  // 9 cm is not a human forearm; the estimate is clamped into this range after each step.
+  Real min_radius = 0.015;
+  Real max_radius = 0.09;
+};
+
+}  // namespace moccd

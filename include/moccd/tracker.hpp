@@ -1,0 +1,124 @@
+// The tracking loop of paper section 4.2: N MOCCD instances, each started from the prediction of
+// its own Kalman filter (constant position, velocity or acceleration), the best measurement chosen
+// by Winner-Takes-All, and every filter updated with it. Around it, the firmware's honesty about
+// loss: a state per frame, no valid pose without a confirmed fit, and re-initialisation.
+//
+// step() runs the three phases in order. A caller with threads may instead call predict(), then
+// measure(i) for every instance in parallel (each instance owns all its storage), then conclude().
+// Nothing allocates after init().
+#pragma once
+
+#include <cstdint>
+
+#include "moccd/capacity.hpp"
+#include "moccd/kinematic_filter.hpp"
+#include "moccd/limb_model.hpp"
+#include "moccd/moccd.hpp"
+#include "moccd/rig.hpp"
+#include "moccd/status.hpp"
+#include "moccd/track_output.hpp"
+#include "moccd/winner_takes_all.hpp"
+
+namespace moccd {
+
+enum class Reinitialisation : std::uint8_t {
+  kCoarsePose,  // restart from the configured coarse initial pose (the person stands where told)
+  kLastGood,    // restart from the last confirmed pose (the person moved out and back)
+};
+
+struct TrackerConfig {
+  // The bank, in order. The paper's variants: {cv}; {ca, cv}; {ca, cv, cp}.
+  MotionModel models[capacity::kMaxFilters] = {MotionModel::kConstantAcceleration,
+                                               MotionModel::kConstantVelocity,
+                                               MotionModel::kConstantPosition};
+  int model_count = 3;
+
+  MoccdParams moccd;
+  KinematicNoise noise;
+  WtaParameters wta;
+
+  // The constant prior covariance of every MOCCD around its filter's prediction (paper: "assumed
+  // to be a constant matrix"). Its spread is the distance a frame's motion may take the limb from
+  // the prediction: 3 cm on p1 and 0.12 rad on the angles is a forearm at 1 to 2 m/s and a few
+  // rad/s between two frames at 25 to 30 fps; 6 mm on the radii.
+  Phi prior_sigma = (Phi() << 0.03, 0.03, 0.03, 0.12, 0.12, 0.12, 0.12, 0.006, 0.006).finished();
+
+  // Uncertainty of the initial pose and of a re-initialisation: a coarse pose is off by a few cm
+  // and degrees (the sequence format's `init`), so the first fit gets a wider window.
+  Phi initial_sigma = (Phi() << 0.05, 0.05, 0.05, 0.2, 0.2, 0.2, 0.2, 0.008, 0.008).finished();
+
+  // A frame is confirmed when the winner's confirmation measurement reaches tracking_confirmation
+  // and every enabled camera took part: state tracking. A usable fit above degraded_confirmation
+  // (or one with a camera missing) is degraded: the pose is still valid. Anything below is a bad
+  // frame: the state is lost at once and no pose is valid.
+  Real tracking_confirmation = 0.6;
+  Real degraded_confirmation = 0.4;
+
+  // While lost the filters coast on their predictions for coast_frames frames, then the bank is
+  // re-initialised from `reinitialisation` every frame until a fit is confirmed again.
+  int coast_frames = 2;
+  Reinitialisation reinitialisation = Reinitialisation::kLastGood;
+
+  // Cameras of the rig the tracker uses (bit c: camera c). A disabled camera's images are ignored
+  // and its absence does not degrade the state; the paper's two-camera experiment disables one.
+  std::uint8_t camera_mask = 0xFF;
+
+  // Frame interval used when timestamps are missing, equal or out of order (seconds).
+  Real nominal_frame_interval = 1.0 / 25.0;
+};
+
+class Tracker {
+ public:
+  // Init only. The rig, the person's lengths and the coarse initial pose are all the tracker is
+  // given (paper: "only a coarse initialisation of the model parameters is required").
+  Status init(const TrackerConfig& config, const Rig& rig, const PersonDimensions& person,
+              const Phi& initial_pose, Message& error);
+
+  // One frame: images[c] of camera c (an invalid view when the camera delivered nothing).
+  Status step(std::uint64_t frame_index, std::uint64_t timestamp_ns, const ImageView images[],
+              TrackOutput& out);
+
+  // The three phases of step(), for running the instances in parallel.
+  void predict(std::uint64_t timestamp_ns);
+  void measure(int instance, const ImageView images[]);
+  Status conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns, const ImageView images[],
+                  TrackOutput& out);
+
+  int instance_count() const { return config_.model_count; }
+  const Moccd& instance(int i) const { return moccd_[i]; }
+  const KinematicFilter& filter(int i) const { return filters_[i]; }
+  const Phi& start_of(int i) const { return start_[i]; }
+  const TrackerConfig& config() const { return config_; }
+  const Rig& rig() const { return rig_; }
+  const PersonDimensions& person() const { return person_; }
+
+  // Bytes of working memory the tracker holds (all of it inline in this object).
+  static std::size_t working_memory_bytes() { return sizeof(Tracker); }
+
+ private:
+  void reinitialise(const Phi& pose);
+  void enabled_only(const ImageView images[], ImageView enabled[]) const;
+  void fill_pose(const Phi& phi, const PhiCov& cov, TrackOutput& out) const;
+
+  TrackerConfig config_;
+  Rig rig_;
+  PersonDimensions person_{};
+  Phi initial_pose_ = Phi::Zero();
+  PhiCov prior_cov_ = PhiCov::Zero();
+  PhiCov initial_cov_ = PhiCov::Zero();
+  int enabled_cameras_ = 0;
+
+  Moccd moccd_[capacity::kMaxFilters];
+  KinematicFilter filters_[capacity::kMaxFilters];
+  Phi start_[capacity::kMaxFilters];  // where each MOCCD starts this frame
+  PhiCov start_cov_[capacity::kMaxFilters];
+
+  Phi last_good_ = Phi::Zero();
+  bool have_last_good_ = false;
+  bool fresh_start_ = true;  // the filters were just (re)initialised: predict nothing this frame
+  std::uint64_t last_timestamp_ns_ = 0;
+  bool have_timestamp_ = false;
+  std::uint32_t bad_frames_ = 0;
+};
+
+}  // namespace moccd

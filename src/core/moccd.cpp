@@ -1,0 +1,522 @@
+#include "moccd/moccd.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "moccd/angles.hpp"
+
+namespace moccd {
+namespace {
+
+constexpr Real kSqrt2 = 1.41421356237309504880;
+constexpr Real kInvSqrt2Pi = 0.39894228040143267794;
+
+// Profile values that carry no grey value.
+constexpr float kOutsideImage = -1.0f;
+constexpr float kSaturatedPixel = -2.0f;
+
+// Bilinear grey value at (x, y), normalised to 0..1; false outside the image.
+bool sample_bilinear(const ImageView& image, Real x, Real y, Real inv_max, float* out) {
+  if (!(x >= 0) || !(y >= 0) || x > image.width - 1 || y > image.height - 1) return false;
+  int x0 = static_cast<int>(x);
+  int y0 = static_cast<int>(y);
+  if (x0 >= image.width - 1) x0 = image.width - 2;
+  if (y0 >= image.height - 1) y0 = image.height - 2;
+  const Real fx = x - x0;
+  const Real fy = y - y0;
+  const std::uint16_t* row0 = image.pixels + static_cast<std::size_t>(y0) * image.stride + x0;
+  const std::uint16_t* row1 = row0 + image.stride;
+  const Real top = row0[0] + fx * (row0[1] - row0[0]);
+  const Real bottom = row1[0] + fx * (row1[1] - row1[0]);
+  *out = static_cast<float>((top + fy * (bottom - top)) * inv_max);
+  return true;
+}
+
+// Hanek's confident-side weight: zero unless the fuzzy assignment exceeds gamma1.
+Real side_weight(Real assignment, Real gamma1) {
+  if (assignment <= gamma1) return 0;
+  const Real x = (assignment - gamma1) / (1 - gamma1);
+  const Real x2 = x * x;
+  return x2 * x2 * x2;
+}
+
+bool all_finite(const PhiCov& m) { return m.allFinite(); }
+
+}  // namespace
+
+const char* fit_failure_name(FitFailure failure) {
+  switch (failure) {
+    case FitFailure::kNone: return "none";
+    case FitFailure::kNoCameras: return "no cameras";
+    case FitFailure::kContourOutside: return "contour outside the images";
+    case FitFailure::kDegenerateGeometry: return "degenerate geometry";
+    case FitFailure::kDegenerateHessian: return "degenerate Hessian";
+    case FitFailure::kNoImageInformation: return "no image information";
+    case FitFailure::kSaturated: return "saturated";
+    case FitFailure::kNonFinite: return "non-finite value";
+    case FitFailure::kBadPrior: return "prior covariance not positive definite";
+  }
+  return "unknown";
+}
+
+Status Moccd::configure(const MoccdParams& params, const PersonDimensions& person,
+                        Message& error) {
+  const int window = 2 * params.max_half_window + 1;
+  if (params.samples_per_camera < 4 || params.samples_per_camera > capacity::kMaxSamplePoints) {
+    error.set("moccd: samples_per_camera %d outside 4..%d", params.samples_per_camera,
+              capacity::kMaxSamplePoints);
+    return Status::kInvalidArgument;
+  }
+  if (params.min_half_window < 1 || params.max_half_window < params.min_half_window ||
+      window > capacity::kMaxPixelsPerNormal) {
+    error.set("moccd: half window %d..%d px does not fit 1..%d", params.min_half_window,
+              params.max_half_window, (capacity::kMaxPixelsPerNormal - 1) / 2);
+    return Status::kInvalidArgument;
+  }
+  if (!(params.pixel_step > 0) || !(params.min_sigma_px > 0) ||
+      !(params.max_sigma_px >= params.min_sigma_px) || !(params.gamma1 >= 0 && params.gamma1 < 1) ||
+      !(params.gamma2 > 0) || !(params.gamma3 > 0) || !(params.gamma4 >= 0) ||
+      !(params.variance_floor > 0) || !(params.contraction >= 0 && params.contraction < 1) ||
+      params.max_iterations < 1 || params.min_iterations < 1 || !(params.step_tolerance > 0) ||
+      !(params.max_step_mahalanobis > 0) || !(params.smoothing_samples >= 0) ||
+      !(params.min_radius > 0 && params.max_radius > params.min_radius)) {
+    error.set("moccd: a parameter is out of its range (see moccd_params.hpp)");
+    return Status::kInvalidArgument;
+  }
+  params_ = params;
+  person_ = person;
+  return limb_.configure(person, params.samples_per_camera, error);
+}
+
+// Samples the grey values along every normal of one camera's contour, with a window that follows
+// the curve's current uncertainty along that normal.
+bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov) {
+  const CameraContour& contour = contours_[camera];
+  const Real inv_max = 1.0 / std::max<Real>(1, image.max_value);
+  const float saturation = static_cast<float>(params_.saturation_level);
+  const Real reach = std::sqrt(2 * params_.gamma2);
+  int valid = 0;
+  for (int k = 0; k < contour.sample_count; ++k) {
+    const ContourSample& s = contour.samples[k];
+    half_window_[camera][k] = 0;
+    if (!s.valid) continue;
+    const Row9 row = s.normal.transpose() * s.jacobian;
+    const Real variance = row * cov * row.transpose();
+    if (!std::isfinite(variance)) return false;
+    const Real sigma =
+        std::clamp(std::sqrt(std::max<Real>(0, variance)), params_.min_sigma_px, params_.max_sigma_px);
+    const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
+    const int h = std::clamp(static_cast<int>(std::ceil(reach * sigma_hat / params_.pixel_step)),
+                             params_.min_half_window, params_.max_half_window);
+    sigma_[camera][k] = sigma;
+    half_window_[camera][k] = h;
+    float* profile = profile_[camera][k];
+    for (int j = -h; j <= h; ++j) {
+      const Real offset = j * params_.pixel_step;
+      float value;
+      if (!sample_bilinear(image, s.point.x() + offset * s.normal.x(),
+                           s.point.y() + offset * s.normal.y(), inv_max, &value)) {
+        value = kOutsideImage;
+      } else if (value >= saturation) {
+        value = kSaturatedPixel;
+      }
+      profile[j + h] = value;
+    }
+    ++valid;
+  }
+  return true;
+}
+
+// Hanek's local statistics: for each sample point, weighted moments of the pixels confidently on
+// each side, smoothed along the curve, give a mean and a variance per side.
+void Moccd::local_statistics(int camera) {
+  const CameraContour& contour = contours_[camera];
+  const int n = contour.sample_count;
+  const Real cut = std::exp(-params_.gamma2);
+  for (int k = 0; k < n; ++k) {
+    Moments& out = moments_[0][k];
+    Moments& in = moments_[1][k];
+    out = Moments{0, 0, 0};
+    in = Moments{0, 0, 0};
+    const int h = half_window_[camera][k];
+    if (h == 0) continue;
+    const Real sigma = sigma_[camera][k];
+    const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
+    const Real inv_assign = 1.0 / (kSqrt2 * sigma);
+    const Real inv_two_sigma_hat2 = 1.0 / (2 * sigma_hat * sigma_hat);
+    const float* profile = profile_[camera][k];
+    for (int j = -h; j <= h; ++j) {
+      const Real v = profile[j + h];
+      if (v < 0) continue;
+      const Real d = j * params_.pixel_step;
+      const Real distance_weight = std::exp(-d * d * inv_two_sigma_hat2) - cut;
+      if (distance_weight <= 0) continue;
+      const Real a = 0.5 * (1 + std::erf(d * inv_assign));
+      const Real w_out = side_weight(a, params_.gamma1) * distance_weight;
+      const Real w_in = side_weight(1 - a, params_.gamma1) * distance_weight;
+      out.w += w_out;
+      out.wi += w_out * v;
+      out.wii += w_out * v * v;
+      in.w += w_in;
+      in.wi += w_in * v;
+      in.wii += w_in * v * v;
+    }
+  }
+
+  // Smoothing along the curve with an exponential kernel over the sample index.
+  const Real scale = params_.smoothing_samples;
+  const int reach = scale > 0 ? static_cast<int>(std::ceil(3 * scale)) : 0;
+  const Real decay = scale > 0 ? std::exp(-1.0 / scale) : 0;
+  for (int k = 0; k < n; ++k) {
+    SideStats& st = stats_[camera][k];
+    Moments sum[2] = {{0, 0, 0}, {0, 0, 0}};
+    const int lo = std::max(0, k - reach);
+    const int hi = std::min(n - 1, k + reach);
+    for (int j = lo; j <= hi; ++j) {
+      const Real w = std::pow(decay, std::abs(j - k));
+      for (int side = 0; side < 2; ++side) {
+        sum[side].w += w * moments_[side][j].w;
+        sum[side].wi += w * moments_[side][j].wi;
+        sum[side].wii += w * moments_[side][j].wii;
+      }
+    }
+    st.valid = half_window_[camera][k] > 0 && sum[0].w > 0 && sum[1].w > 0;
+    if (!st.valid) continue;
+    st.mean_out = sum[0].wi / sum[0].w;
+    st.mean_in = sum[1].wi / sum[1].w;
+    st.var_out = std::max<Real>(0, sum[0].wii / sum[0].w - st.mean_out * st.mean_out) +
+                 params_.variance_floor;
+    st.var_in = std::max<Real>(0, sum[1].wii / sum[1].w - st.mean_in * st.mean_in) +
+                params_.variance_floor;
+  }
+}
+
+// The data part of the Gauss-Newton system for one camera. Per pixel, the expected grey value is
+// the fuzzy blend m_v = a m_out + (1 - a) m_in of the two sides; its derivative with respect to
+// phi is (m_out - m_in) a'(d) dd/dphi with dd/dphi = -n^T J. Since dd/dphi is the same for every
+// pixel of a normal, the pixels reduce to two scalar sums per sample point and one rank-1 update.
+void Moccd::accumulate(int camera, CameraTerms& terms) const {
+  const CameraContour& contour = contours_[camera];
+  terms.hessian.setZero();
+  terms.gradient.setZero();
+  terms.cost = 0;
+  terms.valid_samples = 0;
+  terms.saturated = 0;
+  terms.pixels = 0;
+  for (int k = 0; k < contour.sample_count; ++k) {
+    const int h = half_window_[camera][k];
+    const SideStats& st = stats_[camera][k];
+    if (h == 0 || !st.valid) continue;
+    const ContourSample& s = contour.samples[k];
+    const Real sigma = sigma_[camera][k];
+    const Real inv_assign = 1.0 / (kSqrt2 * sigma);
+    const Real density_scale = kInvSqrt2Pi / sigma;
+    const Real inv_two_sigma2 = 1.0 / (2 * sigma * sigma);
+    const Real contrast = st.mean_out - st.mean_in;
+    const float* profile = profile_[camera][k];
+    Real a_sum = 0;  // sum of (dm_v/dd)^2 / s_v
+    Real b_sum = 0;  // sum of (dm_v/dd) (I_v - m_v) / s_v
+    for (int j = -h; j <= h; ++j) {
+      const Real v = profile[j + h];
+      if (v < 0) {
+        terms.saturated += v == kSaturatedPixel ? 1 : 0;
+        continue;
+      }
+      const Real d = j * params_.pixel_step;
+      const Real a = 0.5 * (1 + std::erf(d * inv_assign));
+      const Real slope = contrast * density_scale * std::exp(-d * d * inv_two_sigma2);
+      const Real mean = a * st.mean_out + (1 - a) * st.mean_in;
+      const Real var = a * st.var_out + (1 - a) * st.var_in;
+      const Real residual = v - mean;
+      a_sum += slope * slope / var;
+      b_sum += slope * residual / var;
+      terms.cost += residual * residual / var + std::log(var);
+      ++terms.pixels;
+    }
+    const Row9 row = -(s.normal.transpose() * s.jacobian);
+    terms.hessian.noalias() += a_sum * row.transpose() * row;
+    terms.gradient.noalias() -= b_sum * row.transpose();
+    ++terms.valid_samples;
+  }
+}
+
+// Confirmation of one camera: the share of its sample points whose profile has its best step
+// edge within confirm_tolerance_px of the curve, and where that edge explains the profile better
+// than a single grey level (Hanek uses the convergence of the fit as the confirmation; measured
+// locally, it also says whether the fitted curve sits on image edges at all).
+Real Moccd::confirmation_of(int camera) const {
+  const CameraContour& contour = contours_[camera];
+  int considered = 0;
+  int confirmed = 0;
+  for (int k = 0; k < contour.sample_count; ++k) {
+    const int h = half_window_[camera][k];
+    const SideStats& st = stats_[camera][k];
+    if (h == 0 || !st.valid) continue;
+    ++considered;
+    const float* profile = profile_[camera][k];
+    // Log-likelihood of each pixel under the outer side, the inner side and one pooled level.
+    Real pool_w = 0, pool_s = 0, pool_ss = 0;
+    for (int j = 0; j <= 2 * h; ++j) {
+      if (profile[j] < 0) continue;
+      pool_w += 1;
+      pool_s += profile[j];
+      pool_ss += Real(profile[j]) * profile[j];
+    }
+    if (pool_w < 4) continue;
+    const Real pool_mean = pool_s / pool_w;
+    const Real pool_var =
+        std::max<Real>(0, pool_ss / pool_w - pool_mean * pool_mean) + params_.variance_floor;
+    // prefix_in[b]: inner log-likelihood of pixels [0, b); suffix via total_out - prefix_out.
+    Real prefix_in[capacity::kMaxPixelsPerNormal + 1];
+    Real prefix_out[capacity::kMaxPixelsPerNormal + 1];
+    prefix_in[0] = prefix_out[0] = 0;
+    Real pooled = 0;
+    const Real log_out = std::log(st.var_out);
+    const Real log_in = std::log(st.var_in);
+    const Real log_pool = std::log(pool_var);
+    for (int j = 0; j <= 2 * h; ++j) {
+      Real li = 0, lo = 0;
+      const Real v = profile[j];
+      if (v >= 0) {
+        li = -0.5 * ((v - st.mean_in) * (v - st.mean_in) / st.var_in + log_in);
+        lo = -0.5 * ((v - st.mean_out) * (v - st.mean_out) / st.var_out + log_out);
+        pooled += -0.5 * ((v - pool_mean) * (v - pool_mean) / pool_var + log_pool);
+      }
+      prefix_in[j + 1] = prefix_in[j] + li;
+      prefix_out[j + 1] = prefix_out[j] + lo;
+    }
+    const Real total_out = prefix_out[2 * h + 1];
+    const int search = std::min(h - 1, static_cast<int>(params_.confirm_search_px / params_.pixel_step));
+    Real best = -1e300;
+    int best_b = h;
+    // Boundary b: pixels [0, b) inside, [b, 2h] outside; the edge sits at (b - h - 0.5) steps.
+    for (int b = h - search + 1; b <= h + search; ++b) {
+      const Real l = prefix_in[b] + (total_out - prefix_out[b]);
+      if (l > best) {
+        best = l;
+        best_b = b;
+      }
+    }
+    const Real edge_offset = (best_b - h - 0.5) * params_.pixel_step;
+    const Real gain = (best - pooled) / pool_w;
+    if (std::abs(edge_offset) <= params_.confirm_tolerance_px && gain >= params_.confirm_min_gain) {
+      ++confirmed;
+    }
+  }
+  return considered > 0 ? static_cast<Real>(confirmed) / considered : 0;
+}
+
+// Separation of the two sides' grey values, averaged along the curve: |m_out - m_in| over the
+// pooled standard deviation (a d-prime). Near zero on a flat view, several units on a clean edge.
+Real Moccd::separation_of(int camera) const {
+  const CameraContour& contour = contours_[camera];
+  Real sum = 0;
+  int n = 0;
+  for (int k = 0; k < contour.sample_count; ++k) {
+    const SideStats& st = stats_[camera][k];
+    if (half_window_[camera][k] == 0 || !st.valid) continue;
+    sum += std::abs(st.mean_out - st.mean_in) / std::sqrt(0.5 * (st.var_out + st.var_in));
+    ++n;
+  }
+  return n > 0 ? sum / n : 0;
+}
+
+void Moccd::clamp_to_model_range(Phi& phi) const {
+  wrap_phi_angles(phi);
+  phi[kR1] = std::clamp(phi[kR1], params_.min_radius, params_.max_radius);
+  phi[kR4] = std::clamp(phi[kR4], params_.min_radius, params_.max_radius);
+}
+
+int Moccd::camera_count(const Rig& rig) { return std::clamp(rig.camera_count, 0, capacity::kMaxCameras); }
+
+// One pass over all cameras at `mean`: contours, profiles, statistics and the data part of the
+// normal equations. Returns the failure that stops the fit, or kNone.
+FitFailure Moccd::evaluate(const Rig& rig, const ImageView images[], const Phi& mean,
+                           const PhiCov& cov) {
+  data_hessian_.setZero();
+  data_gradient_.setZero();
+  data_cost_ = 0;
+  int total_valid = 0;
+  int total_pixels = 0;
+  int total_saturated = 0;
+  bool any_geometry = false;
+  result_.camera_mask = 0;
+  result_.cameras_used = 0;
+  CameraTerms terms;
+  for (int c = 0; c < camera_count(rig); ++c) {
+    camera_active_[c] = false;
+    result_.valid_samples[c] = 0;
+    if (!images[c].valid()) continue;
+    const Status geometry = limb_.compute(mean, rig.cameras[c], contours_[c]);
+    if (geometry == Status::kDegenerate) continue;
+    any_geometry = true;
+    if (!ok(geometry)) continue;
+    if (!sample_normals(c, images[c], cov)) return FitFailure::kNonFinite;
+    local_statistics(c);
+    accumulate(c, terms);
+    total_saturated += terms.saturated;
+    total_pixels += terms.pixels + terms.saturated;
+    if (terms.valid_samples < params_.min_valid_samples_per_camera) continue;
+    camera_active_[c] = true;
+    result_.valid_samples[c] = terms.valid_samples;
+    result_.camera_mask = static_cast<std::uint8_t>(result_.camera_mask | (1u << c));
+    ++result_.cameras_used;
+    total_valid += terms.valid_samples;
+    data_hessian_ += terms.hessian;
+    data_gradient_ += terms.gradient;
+    data_cost_ += terms.cost;
+  }
+  result_.saturated_pixels = total_saturated;
+  if (!any_geometry) return FitFailure::kDegenerateGeometry;
+  if (total_pixels > 0 &&
+      total_saturated > params_.max_saturated_share * static_cast<Real>(total_pixels)) {
+    return FitFailure::kSaturated;
+  }
+  if (total_valid < params_.min_valid_samples_total) return FitFailure::kContourOutside;
+  if (!data_hessian_.allFinite() || !data_gradient_.allFinite()) return FitFailure::kNonFinite;
+  return FitFailure::kNone;
+}
+
+FitFailure Moccd::linearise(const Rig& rig, const ImageView images[], const Phi& at,
+                            const PhiCov& cov, Linearisation& out) {
+  const FitFailure failure = evaluate(rig, images, at, cov);
+  out.hessian = data_hessian_;
+  out.gradient = data_gradient_;
+  out.cost = frozen_data_cost(rig, at);
+  return failure;
+}
+
+// The data cost sum (I_v - m_v)^2 / s_v at `at`, with the pixels (positions and grey values), the
+// side statistics, sigma and the pixel variances s_v all frozen at the last evaluation; only the
+// signed distances d_v = n^T (v - c) follow the curve. Its gradient is what the Gauss-Newton step
+// uses, so tests compare the two by finite differences.
+Real Moccd::frozen_data_cost(const Rig& rig, const Phi& at) const {
+  Real cost = 0;
+  CameraContour moved;
+  for (int c = 0; c < camera_count(rig); ++c) {
+    if (!camera_active_[c]) continue;
+    if (!ok(limb_.compute(at, rig.cameras[c], moved))) return std::numeric_limits<Real>::infinity();
+    const CameraContour& reference = contours_[c];
+    for (int k = 0; k < reference.sample_count; ++k) {
+      const int h = half_window_[c][k];
+      const SideStats& st = stats_[c][k];
+      if (h == 0 || !st.valid) continue;
+      const ContourSample& s0 = reference.samples[k];
+      const ContourSample& s1 = moved.samples[k];
+      const Real inv_assign = 1.0 / (kSqrt2 * sigma_[c][k]);
+      for (int j = -h; j <= h; ++j) {
+        const Real v = profile_[c][k][j + h];
+        if (v < 0) continue;
+        const Real d0 = j * params_.pixel_step;
+        const Vec2 pixel = s0.point + d0 * s0.normal;
+        const Real d = s1.normal.dot(pixel - s1.point);
+        const Real a0 = 0.5 * (1 + std::erf(d0 * inv_assign));
+        const Real var = a0 * st.var_out + (1 - a0) * st.var_in;
+        const Real a = 0.5 * (1 + std::erf(d * inv_assign));
+        const Real residual = v - (a * st.mean_out + (1 - a) * st.mean_in);
+        cost += residual * residual / var;
+      }
+    }
+  }
+  return cost;
+}
+
+const MoccdResult& Moccd::fit(const Rig& rig, const ImageView images[], const Phi& prior_mean,
+                              const PhiCov& prior_cov) {
+  result_ = MoccdResult{};
+  result_.mean = prior_mean;
+  result_.cov = prior_cov;
+
+  if (!prior_mean.allFinite() || !all_finite(prior_cov)) {
+    result_.failure = FitFailure::kNonFinite;
+    return result_;
+  }
+  const Eigen::LDLT<PhiCov> prior_factor(prior_cov);
+  if (prior_factor.info() != Eigen::Success || !prior_factor.isPositive() ||
+      prior_factor.vectorD().minCoeff() <= 0) {
+    result_.failure = FitFailure::kBadPrior;
+    return result_;
+  }
+  const PhiCov prior_information = prior_factor.solve(PhiCov::Identity());
+
+  const int cameras = camera_count(rig);
+  int with_image = 0;
+  for (int c = 0; c < cameras; ++c) with_image += images[c].valid() ? 1 : 0;
+  if (with_image == 0) {
+    result_.failure = FitFailure::kNoCameras;
+    return result_;
+  }
+
+  Phi mean = prior_mean;
+  wrap_phi_angles(mean);
+  PhiCov cov = prior_cov;
+  for (int iteration = 1; iteration <= params_.max_iterations; ++iteration) {
+    const FitFailure failure = evaluate(rig, images, mean, cov);
+    if (failure != FitFailure::kNone) {
+      result_.failure = failure;
+      result_.iterations = iteration - 1;
+      return result_;
+    }
+    const Phi from_prior = phi_difference(mean, prior_mean);
+    const PhiCov hessian = data_hessian_ + prior_information;
+    const Phi gradient = data_gradient_ + prior_information * from_prior;
+    const Eigen::LDLT<PhiCov> factor(hessian);
+    if (factor.info() != Eigen::Success || !factor.isPositive() ||
+        factor.vectorD().minCoeff() <= 0) {
+      result_.failure = FitFailure::kDegenerateHessian;
+      result_.iterations = iteration;
+      return result_;
+    }
+    Phi step = -factor.solve(gradient);
+    const Eigen::LDLT<PhiCov> cov_factor(cov);
+    const Real step_norm = std::sqrt(std::max<Real>(0, step.dot(cov_factor.solve(step))));
+    if (!step.allFinite() || !std::isfinite(step_norm)) {
+      result_.failure = FitFailure::kNonFinite;
+      result_.iterations = iteration;
+      return result_;
+    }
+    if (step_norm > params_.max_step_mahalanobis) step *= params_.max_step_mahalanobis / step_norm;
+    mean += step;
+    clamp_to_model_range(mean);
+    const PhiCov posterior = factor.solve(PhiCov::Identity());
+    cov = params_.contraction * cov + (1 - params_.contraction) * posterior;
+    cov = 0.5 * (cov + cov.transpose());
+    result_.iterations = iteration;
+    if (iteration >= params_.min_iterations && step_norm < params_.step_tolerance) {
+      result_.converged = true;
+      break;
+    }
+  }
+
+  // Quality figures at the final estimate.
+  const FitFailure failure = evaluate(rig, images, mean, cov);
+  result_.mean = mean;
+  result_.cov = cov;
+  if (failure != FitFailure::kNone) {
+    result_.failure = failure;
+    return result_;
+  }
+  result_.information = (data_hessian_ * prior_cov).trace();
+  const Phi from_prior = phi_difference(mean, prior_mean);
+  result_.cost = data_cost_ + from_prior.dot(prior_information * from_prior);
+  Real confirmation = 0, separation = 0;
+  int weight = 0;
+  for (int c = 0; c < cameras; ++c) {
+    if (!camera_active_[c]) continue;
+    confirmation += confirmation_of(c) * result_.valid_samples[c];
+    separation += separation_of(c) * result_.valid_samples[c];
+    weight += result_.valid_samples[c];
+  }
+  result_.confirmation = weight > 0 ? confirmation / weight : 0;
+  result_.separation = weight > 0 ? separation / weight : 0;
+  if (!std::isfinite(result_.cost) || !std::isfinite(result_.information)) {
+    result_.failure = FitFailure::kNonFinite;
+  } else if (result_.information < params_.min_information) {
+    result_.failure = FitFailure::kNoImageInformation;
+  }
+  return result_;
+}
+
+}  // namespace moccd
