@@ -1,5 +1,6 @@
 # Shared runner and test utilities (allocation counter, floating-point trap plugin).
-add_library(moccd_test_support STATIC support/main.cpp support/heap_counter.cpp)
+add_library(moccd_test_support STATIC support/main.cpp support/heap_counter.cpp
+            support/synthetic_views.cpp)
 target_link_libraries(moccd_test_support PUBLIC CppUTest::CppUTestExt CppUTest::CppUTest moccd Threads::Threads
                       PRIVATE moccd_build_flags)
 target_include_directories(moccd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)

@@ -99,13 +99,13 @@ class Moccd {
     Phi gradient;  // of -ln p (data part), at the current mean
     Real cost;
     int valid_samples;
-    int saturated;
     int pixels;
   };
 
   static int camera_count(const Rig& rig);
   FitFailure evaluate(const Rig& rig, const ImageView images[], const Phi& mean, const PhiCov& cov);
-  bool sample_normals(int camera, const ImageView& image, const PhiCov& cov);
+  bool sample_normals(int camera, const ImageView& image, const PhiCov& cov, int* saturated,
+                      int* sampled);
   void local_statistics(int camera);
   void accumulate(int camera, CameraTerms& terms) const;
   Real confirmation_of(int camera) const;

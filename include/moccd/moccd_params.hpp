@@ -54,9 +54,10 @@ struct MoccdParams {
   int max_iterations = 20;
   Real step_tolerance = 0.05;
 
-  // A Gauss-Newton step longer than this (Mahalanobis, under the current Sigma) is shortened to
-  // it: far from the optimum the linearisation overshoots.
-  Real max_step_mahalanobis = 2.0;
+  // A Gauss-Newton step longer than this (Mahalanobis, under the prior covariance) is shortened to
+  // it: far from the optimum the linearisation overshoots. Measured under the prior, not under the
+  // contracted Sigma, so that a covariance that contracted early cannot freeze the mean.
+  Real max_step_mahalanobis = 1.0;
 
   // A camera takes part only with at least this many valid sample points; a fit needs this many in
   // total, or the contour is deemed outside the images.
@@ -68,9 +69,12 @@ struct MoccdParams {
   Real saturation_level = 0.995;
   Real max_saturated_share = 0.5;
 
-  // The images must add at least this much information, trace(H_data * Sigma_prior), or the fit
-  // reports that they do not constrain phi (a flat or contrast-free view).
+  // The images must add at least this much information, trace(H_data * Sigma_prior), and the two
+  // sides must differ by at least min_separation pooled standard deviations on average (see
+  // MoccdResult::separation), or the fit reports that the images do not constrain phi. On a view
+  // without an edge the separation is noise, below 0.1; a real silhouette gives several units.
   Real min_information = 1.0;
+  Real min_separation = 0.5;
 
   // Confirmation measurement: a sample point confirms the fit when the best step edge along its
   // normal lies within confirm_tolerance_px of the curve and explains the profile better than a

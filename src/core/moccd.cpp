@@ -92,7 +92,8 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
 
 // Samples the grey values along every normal of one camera's contour, with a window that follows
 // the curve's current uncertainty along that normal.
-bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov) {
+bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov,
+                           int* saturated, int* sampled) {
   const CameraContour& contour = contours_[camera];
   const Real inv_max = 1.0 / std::max<Real>(1, image.max_value);
   const float saturation = static_cast<float>(params_.saturation_level);
@@ -121,7 +122,9 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
         value = kOutsideImage;
       } else if (value >= saturation) {
         value = kSaturatedPixel;
+        ++*saturated;
       }
+      ++*sampled;
       profile[j + h] = value;
     }
     ++valid;
@@ -203,7 +206,6 @@ void Moccd::accumulate(int camera, CameraTerms& terms) const {
   terms.gradient.setZero();
   terms.cost = 0;
   terms.valid_samples = 0;
-  terms.saturated = 0;
   terms.pixels = 0;
   for (int k = 0; k < contour.sample_count; ++k) {
     const int h = half_window_[camera][k];
@@ -220,10 +222,7 @@ void Moccd::accumulate(int camera, CameraTerms& terms) const {
     Real b_sum = 0;  // sum of (dm_v/dd) (I_v - m_v) / s_v
     for (int j = -h; j <= h; ++j) {
       const Real v = profile[j + h];
-      if (v < 0) {
-        terms.saturated += v == kSaturatedPixel ? 1 : 0;
-        continue;
-      }
+      if (v < 0) continue;
       const Real d = j * params_.pixel_step;
       const Real a = 0.5 * (1 + std::erf(d * inv_assign));
       const Real slope = contrast * density_scale * std::exp(-d * d * inv_two_sigma2);
@@ -257,7 +256,7 @@ Real Moccd::confirmation_of(int camera) const {
     ++considered;
     const float* profile = profile_[camera][k];
     // Log-likelihood of each pixel under the outer side, the inner side and one pooled level.
-    Real pool_w = 0, pool_s = 0, pool_ss = 0;
+    Real pool_w = 0, pool_s = 0, pool_ss = 0;  // pooled level over the whole profile
     for (int j = 0; j <= 2 * h; ++j) {
       if (profile[j] < 0) continue;
       pool_w += 1;
@@ -268,39 +267,49 @@ Real Moccd::confirmation_of(int camera) const {
     const Real pool_mean = pool_s / pool_w;
     const Real pool_var =
         std::max<Real>(0, pool_ss / pool_w - pool_mean * pool_mean) + params_.variance_floor;
-    // prefix_in[b]: inner log-likelihood of pixels [0, b); suffix via total_out - prefix_out.
+    // Prefix sums of each pixel's log-likelihood under the inner side, the outer side and the
+    // pooled level, so that every boundary position costs O(1).
     Real prefix_in[capacity::kMaxPixelsPerNormal + 1];
     Real prefix_out[capacity::kMaxPixelsPerNormal + 1];
-    prefix_in[0] = prefix_out[0] = 0;
-    Real pooled = 0;
+    Real prefix_pool[capacity::kMaxPixelsPerNormal + 1];
+    Real counted[capacity::kMaxPixelsPerNormal + 1];
+    prefix_in[0] = prefix_out[0] = prefix_pool[0] = counted[0] = 0;
     const Real log_out = std::log(st.var_out);
     const Real log_in = std::log(st.var_in);
     const Real log_pool = std::log(pool_var);
     for (int j = 0; j <= 2 * h; ++j) {
-      Real li = 0, lo = 0;
+      Real li = 0, lo = 0, lp = 0, n = 0;
       const Real v = profile[j];
       if (v >= 0) {
         li = -0.5 * ((v - st.mean_in) * (v - st.mean_in) / st.var_in + log_in);
         lo = -0.5 * ((v - st.mean_out) * (v - st.mean_out) / st.var_out + log_out);
-        pooled += -0.5 * ((v - pool_mean) * (v - pool_mean) / pool_var + log_pool);
+        lp = -0.5 * ((v - pool_mean) * (v - pool_mean) / pool_var + log_pool);
+        n = 1;
       }
       prefix_in[j + 1] = prefix_in[j] + li;
       prefix_out[j + 1] = prefix_out[j] + lo;
+      prefix_pool[j + 1] = prefix_pool[j] + lp;
+      counted[j + 1] = counted[j] + n;
     }
-    const Real total_out = prefix_out[2 * h + 1];
-    const int search = std::min(h - 1, static_cast<int>(params_.confirm_search_px / params_.pixel_step));
+    const int last = 2 * h + 1;
+    const int search = std::min(h - 2, static_cast<int>(params_.confirm_search_px / params_.pixel_step));
     Real best = -1e300;
     int best_b = h;
-    // Boundary b: pixels [0, b) inside, [b, 2h] outside; the edge sits at (b - h - 0.5) steps.
+    // Boundary b: the edge lies between pixels b - 1 and b, at (b - h - 0.5) steps from the curve.
+    // Those two pixels are the edge's own blur and belong to neither side, so both models leave
+    // them out: pixels [0, b - 1) inside, [b + 1, last) outside.
     for (int b = h - search + 1; b <= h + search; ++b) {
-      const Real l = prefix_in[b] + (total_out - prefix_out[b]);
-      if (l > best) {
-        best = l;
+      const Real step = prefix_in[b - 1] + (prefix_out[last] - prefix_out[b + 1]);
+      const Real pooled = prefix_pool[last] - (prefix_pool[b + 1] - prefix_pool[b - 1]);
+      const Real pixels = counted[last] - (counted[b + 1] - counted[b - 1]);
+      const Real gain = pixels > 0 ? (step - pooled) / pixels : -1e300;
+      if (gain > best) {
+        best = gain;
         best_b = b;
       }
     }
     const Real edge_offset = (best_b - h - 0.5) * params_.pixel_step;
-    const Real gain = (best - pooled) / pool_w;
+    const Real gain = best;
     if (std::abs(edge_offset) <= params_.confirm_tolerance_px && gain >= params_.confirm_min_gain) {
       ++confirmed;
     }
@@ -353,11 +362,11 @@ FitFailure Moccd::evaluate(const Rig& rig, const ImageView images[], const Phi& 
     if (geometry == Status::kDegenerate) continue;
     any_geometry = true;
     if (!ok(geometry)) continue;
-    if (!sample_normals(c, images[c], cov)) return FitFailure::kNonFinite;
+    if (!sample_normals(c, images[c], cov, &total_saturated, &total_pixels)) {
+      return FitFailure::kNonFinite;
+    }
     local_statistics(c);
     accumulate(c, terms);
-    total_saturated += terms.saturated;
-    total_pixels += terms.pixels + terms.saturated;
     if (terms.valid_samples < params_.min_valid_samples_per_camera) continue;
     camera_active_[c] = true;
     result_.valid_samples[c] = terms.valid_samples;
@@ -470,14 +479,17 @@ const MoccdResult& Moccd::fit(const Rig& rig, const ImageView images[], const Ph
       return result_;
     }
     Phi step = -factor.solve(gradient);
+    // Convergence is judged against the current (contracted) covariance, as Hanek does; the step
+    // length is limited against the prior, which says how far the truth may be from the start.
     const Eigen::LDLT<PhiCov> cov_factor(cov);
     const Real step_norm = std::sqrt(std::max<Real>(0, step.dot(cov_factor.solve(step))));
-    if (!step.allFinite() || !std::isfinite(step_norm)) {
+    const Real prior_norm = std::sqrt(std::max<Real>(0, step.dot(prior_information * step)));
+    if (!step.allFinite() || !std::isfinite(step_norm) || !std::isfinite(prior_norm)) {
       result_.failure = FitFailure::kNonFinite;
       result_.iterations = iteration;
       return result_;
     }
-    if (step_norm > params_.max_step_mahalanobis) step *= params_.max_step_mahalanobis / step_norm;
+    if (prior_norm > params_.max_step_mahalanobis) step *= params_.max_step_mahalanobis / prior_norm;
     mean += step;
     clamp_to_model_range(mean);
     const PhiCov posterior = factor.solve(PhiCov::Identity());
@@ -513,7 +525,8 @@ const MoccdResult& Moccd::fit(const Rig& rig, const ImageView images[], const Ph
   result_.separation = weight > 0 ? separation / weight : 0;
   if (!std::isfinite(result_.cost) || !std::isfinite(result_.information)) {
     result_.failure = FitFailure::kNonFinite;
-  } else if (result_.information < params_.min_information) {
+  } else if (result_.information < params_.min_information ||
+             result_.separation < params_.min_separation) {
     result_.failure = FitFailure::kNoImageInformation;
   }
   return result_;

@@ -1,5 +1,6 @@
 // The MOCCD on views of the model's own silhouette, where the truth is exact: convergence from
 // perturbed starts, the gradient against finite differences, failure paths, no heap.
+#include <Eigen/Eigenvalues>
 #include <cfenv>
 #include <cmath>
 #include <random>

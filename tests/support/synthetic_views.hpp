@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "moccd/contour.hpp"
+#include "moccd/image.hpp"
 #include "moccd/limb_model.hpp"
 #include "moccd/rig.hpp"
 
