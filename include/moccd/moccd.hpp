@@ -103,11 +103,12 @@ class Moccd {
   };
 
   static int camera_count(const Rig& rig);
-  FitFailure evaluate(const Rig& rig, const ImageView images[], const Phi& mean, const PhiCov& cov);
+  FitFailure evaluate(const Rig& rig, const ImageView images[], const Phi& mean, const PhiCov& cov,
+                      bool with_cost);
   bool sample_normals(int camera, const ImageView& image, const PhiCov& cov, int* saturated,
                       int* sampled);
   void local_statistics(int camera);
-  void accumulate(int camera, CameraTerms& terms) const;
+  void accumulate(int camera, bool with_cost, CameraTerms& terms) const;
   Real confirmation_of(int camera) const;
   Real separation_of(int camera) const;
   void clamp_to_model_range(Phi& phi) const;

@@ -6,12 +6,18 @@
 #include <limits>
 
 #include "moccd/angles.hpp"
+#include "moccd/gaussian_table.hpp"
 
 namespace moccd {
+
+namespace {
+const GaussianTable g_gaussian_table;
+}  // namespace
+
+const GaussianTable& gaussian_table() { return g_gaussian_table; }
+
 namespace {
 
-constexpr Real kSqrt2 = 1.41421356237309504880;
-constexpr Real kInvSqrt2Pi = 0.39894228040143267794;
 
 // Profile values that carry no grey value.
 constexpr float kOutsideImage = -1.0f;
@@ -138,6 +144,7 @@ void Moccd::local_statistics(int camera) {
   const CameraContour& contour = contours_[camera];
   const int n = contour.sample_count;
   const Real cut = std::exp(-params_.gamma2);
+  const GaussianTable& table = gaussian_table();
   for (int k = 0; k < n; ++k) {
     Moments& out = moments_[0][k];
     Moments& in = moments_[1][k];
@@ -147,16 +154,17 @@ void Moccd::local_statistics(int camera) {
     if (h == 0) continue;
     const Real sigma = sigma_[camera][k];
     const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
-    const Real inv_assign = 1.0 / (kSqrt2 * sigma);
-    const Real inv_two_sigma_hat2 = 1.0 / (2 * sigma_hat * sigma_hat);
+    const Real inv_sigma = 1.0 / sigma;
+    const Real inv_sigma_hat = 1.0 / sigma_hat;
     const float* profile = profile_[camera][k];
     for (int j = -h; j <= h; ++j) {
       const Real v = profile[j + h];
       if (v < 0) continue;
       const Real d = j * params_.pixel_step;
-      const Real distance_weight = std::exp(-d * d * inv_two_sigma_hat2) - cut;
+      const Real distance_weight = table.bell(d * inv_sigma_hat) - cut;
       if (distance_weight <= 0) continue;
-      const Real a = 0.5 * (1 + std::erf(d * inv_assign));
+      Real a, density;
+      table.lookup(d * inv_sigma, &a, &density);
       const Real w_out = side_weight(a, params_.gamma1) * distance_weight;
       const Real w_in = side_weight(1 - a, params_.gamma1) * distance_weight;
       out.w += w_out;
@@ -200,8 +208,9 @@ void Moccd::local_statistics(int camera) {
 // the fuzzy blend m_v = a m_out + (1 - a) m_in of the two sides; its derivative with respect to
 // phi is (m_out - m_in) a'(d) dd/dphi with dd/dphi = -n^T J. Since dd/dphi is the same for every
 // pixel of a normal, the pixels reduce to two scalar sums per sample point and one rank-1 update.
-void Moccd::accumulate(int camera, CameraTerms& terms) const {
+void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) const {
   const CameraContour& contour = contours_[camera];
+  const GaussianTable& table = gaussian_table();
   terms.hessian.setZero();
   terms.gradient.setZero();
   terms.cost = 0;
@@ -212,10 +221,7 @@ void Moccd::accumulate(int camera, CameraTerms& terms) const {
     const SideStats& st = stats_[camera][k];
     if (h == 0 || !st.valid) continue;
     const ContourSample& s = contour.samples[k];
-    const Real sigma = sigma_[camera][k];
-    const Real inv_assign = 1.0 / (kSqrt2 * sigma);
-    const Real density_scale = kInvSqrt2Pi / sigma;
-    const Real inv_two_sigma2 = 1.0 / (2 * sigma * sigma);
+    const Real inv_sigma = 1.0 / sigma_[camera][k];
     const Real contrast = st.mean_out - st.mean_in;
     const float* profile = profile_[camera][k];
     Real a_sum = 0;  // sum of (dm_v/dd)^2 / s_v
@@ -223,15 +229,16 @@ void Moccd::accumulate(int camera, CameraTerms& terms) const {
     for (int j = -h; j <= h; ++j) {
       const Real v = profile[j + h];
       if (v < 0) continue;
-      const Real d = j * params_.pixel_step;
-      const Real a = 0.5 * (1 + std::erf(d * inv_assign));
-      const Real slope = contrast * density_scale * std::exp(-d * d * inv_two_sigma2);
+      Real a, density;
+      table.lookup(j * params_.pixel_step * inv_sigma, &a, &density);
+      const Real slope = contrast * density * inv_sigma;  // dm_v/dd = (m_out - m_in) a'(d)
       const Real mean = a * st.mean_out + (1 - a) * st.mean_in;
       const Real var = a * st.var_out + (1 - a) * st.var_in;
+      const Real inv_var = 1 / var;
       const Real residual = v - mean;
-      a_sum += slope * slope / var;
-      b_sum += slope * residual / var;
-      terms.cost += residual * residual / var + std::log(var);
+      a_sum += slope * slope * inv_var;
+      b_sum += slope * residual * inv_var;
+      if (with_cost) terms.cost += residual * residual * inv_var + std::log(var);
       ++terms.pixels;
     }
     const Row9 row = -(s.normal.transpose() * s.jacobian);
@@ -343,7 +350,7 @@ int Moccd::camera_count(const Rig& rig) { return std::clamp(rig.camera_count, 0,
 // One pass over all cameras at `mean`: contours, profiles, statistics and the data part of the
 // normal equations. Returns the failure that stops the fit, or kNone.
 FitFailure Moccd::evaluate(const Rig& rig, const ImageView images[], const Phi& mean,
-                           const PhiCov& cov) {
+                           const PhiCov& cov, bool with_cost) {
   data_hessian_.setZero();
   data_gradient_.setZero();
   data_cost_ = 0;
@@ -366,7 +373,7 @@ FitFailure Moccd::evaluate(const Rig& rig, const ImageView images[], const Phi& 
       return FitFailure::kNonFinite;
     }
     local_statistics(c);
-    accumulate(c, terms);
+    accumulate(c, with_cost, terms);
     if (terms.valid_samples < params_.min_valid_samples_per_camera) continue;
     camera_active_[c] = true;
     result_.valid_samples[c] = terms.valid_samples;
@@ -390,7 +397,7 @@ FitFailure Moccd::evaluate(const Rig& rig, const ImageView images[], const Phi& 
 
 FitFailure Moccd::linearise(const Rig& rig, const ImageView images[], const Phi& at,
                             const PhiCov& cov, Linearisation& out) {
-  const FitFailure failure = evaluate(rig, images, at, cov);
+  const FitFailure failure = evaluate(rig, images, at, cov, true);
   out.hessian = data_hessian_;
   out.gradient = data_gradient_;
   out.cost = frozen_data_cost(rig, at);
@@ -404,6 +411,7 @@ FitFailure Moccd::linearise(const Rig& rig, const ImageView images[], const Phi&
 Real Moccd::frozen_data_cost(const Rig& rig, const Phi& at) const {
   Real cost = 0;
   CameraContour moved;
+  const GaussianTable& table = gaussian_table();
   for (int c = 0; c < camera_count(rig); ++c) {
     if (!camera_active_[c]) continue;
     if (!ok(limb_.compute(at, rig.cameras[c], moved))) return std::numeric_limits<Real>::infinity();
@@ -414,16 +422,17 @@ Real Moccd::frozen_data_cost(const Rig& rig, const Phi& at) const {
       if (h == 0 || !st.valid) continue;
       const ContourSample& s0 = reference.samples[k];
       const ContourSample& s1 = moved.samples[k];
-      const Real inv_assign = 1.0 / (kSqrt2 * sigma_[c][k]);
+      const Real inv_sigma = 1.0 / sigma_[c][k];
       for (int j = -h; j <= h; ++j) {
         const Real v = profile_[c][k][j + h];
         if (v < 0) continue;
         const Real d0 = j * params_.pixel_step;
         const Vec2 pixel = s0.point + d0 * s0.normal;
         const Real d = s1.normal.dot(pixel - s1.point);
-        const Real a0 = 0.5 * (1 + std::erf(d0 * inv_assign));
+        Real a0, a, density;
+        table.lookup(d0 * inv_sigma, &a0, &density);
+        table.lookup(d * inv_sigma, &a, &density);
         const Real var = a0 * st.var_out + (1 - a0) * st.var_in;
-        const Real a = 0.5 * (1 + std::erf(d * inv_assign));
         const Real residual = v - (a * st.mean_out + (1 - a) * st.mean_in);
         cost += residual * residual / var;
       }
@@ -462,7 +471,7 @@ const MoccdResult& Moccd::fit(const Rig& rig, const ImageView images[], const Ph
   wrap_phi_angles(mean);
   PhiCov cov = prior_cov;
   for (int iteration = 1; iteration <= params_.max_iterations; ++iteration) {
-    const FitFailure failure = evaluate(rig, images, mean, cov);
+    const FitFailure failure = evaluate(rig, images, mean, cov, false);
     if (failure != FitFailure::kNone) {
       result_.failure = failure;
       result_.iterations = iteration - 1;
@@ -503,7 +512,7 @@ const MoccdResult& Moccd::fit(const Rig& rig, const ImageView images[], const Ph
   }
 
   // Quality figures at the final estimate.
-  const FitFailure failure = evaluate(rig, images, mean, cov);
+  const FitFailure failure = evaluate(rig, images, mean, cov, true);
   result_.mean = mean;
   result_.cov = cov;
   if (failure != FitFailure::kNone) {

@@ -166,7 +166,9 @@ TEST(MoccdGradient, MatchesCentralDifferencesOfTheFrozenCost) {
                                scene.moccd.frozen_data_cost(scene.rig, minus)) /
                         (2 * steps[i]);
       const double scale = std::max(1.0, lin.gradient.cwiseAbs().maxCoeff());
-      if (std::abs(fd - lin.gradient[i]) > 1e-4 * scale) {
+      // The Gaussian table's density and the slope of its linearly interpolated CDF differ by up
+      // to a few 1e-4 of the largest derivative (1/256 steps); anything beyond 1e-3 is a bug.
+      if (std::abs(fd - lin.gradient[i]) > 1e-3 * scale) {
         FAIL(StringFromFormat("trial %d, parameter %d: analytic %.8g, finite difference %.8g",
                               trial, i, lin.gradient[i], fd)
                  .asCharString());
