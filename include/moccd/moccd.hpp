@@ -118,6 +118,10 @@ class Moccd {
   LimbContour limb_;
   MoccdResult result_;
 
+  // Weights of the smoothing along the curve, exp(-i / smoothing_samples) for i = 0..reach.
+  Real smoothing_kernel_[capacity::kMaxSamplePoints] = {};
+  int smoothing_reach_ = 0;
+
   CameraContour contours_[capacity::kMaxCameras];
   // Per sample point: uncertainty along the normal (px), window half-length (samples), and the
   // sampled grey values (normalised to 0..1; negative = outside the image or saturated).

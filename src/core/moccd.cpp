@@ -93,6 +93,10 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
   }
   params_ = params;
   person_ = person;
+  const Real scale = params.smoothing_samples;
+  smoothing_reach_ = std::min(capacity::kMaxSamplePoints - 1,
+                              scale > 0 ? static_cast<int>(std::ceil(3 * scale)) : 0);
+  for (int i = 0; i <= smoothing_reach_; ++i) smoothing_kernel_[i] = scale > 0 ? std::exp(-i / scale) : 1;
   return limb_.configure(person, params.samples_per_camera, error);
 }
 
@@ -177,16 +181,14 @@ void Moccd::local_statistics(int camera) {
   }
 
   // Smoothing along the curve with an exponential kernel over the sample index.
-  const Real scale = params_.smoothing_samples;
-  const int reach = scale > 0 ? static_cast<int>(std::ceil(3 * scale)) : 0;
-  const Real decay = scale > 0 ? std::exp(-1.0 / scale) : 0;
+  const int reach = smoothing_reach_;
   for (int k = 0; k < n; ++k) {
     SideStats& st = stats_[camera][k];
     Moments sum[2] = {{0, 0, 0}, {0, 0, 0}};
     const int lo = std::max(0, k - reach);
     const int hi = std::min(n - 1, k + reach);
     for (int j = lo; j <= hi; ++j) {
-      const Real w = std::pow(decay, std::abs(j - k));
+      const Real w = smoothing_kernel_[std::abs(j - k)];
       for (int side = 0; side < 2; ++side) {
         sum[side].w += w * moments_[side][j].w;
         sum[side].wi += w * moments_[side][j].wi;
