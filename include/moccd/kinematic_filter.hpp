@@ -28,6 +28,7 @@
 // Fixed-size storage; no call allocates.
 #pragma once
 
+#include "moccd/angles.hpp"
 #include "moccd/capacity.hpp"
 #include "moccd/status.hpp"
 #include "moccd/types.hpp"
@@ -201,8 +202,5 @@ class KinematicFilter {
   PhiCov posterior_cov_ = PhiCov::Zero();
   Real last_nis_ = 0;
 };
-
-// Wraps an angle to (-pi, pi].
-Real wrap_angle(Real angle);
 
 }  // namespace moccd

@@ -6,7 +6,6 @@
 namespace moccd {
 namespace {
 
-constexpr Real kPi = 3.14159265358979323846;
 constexpr int kAngleIndices[] = {kAlpha1, kBeta1, kAlpha2, kBeta2};
 
 // Largest asymmetry |A - A^T| accepted in a covariance, relative to its largest entry: rounding in
@@ -158,13 +157,6 @@ Status update_fixed(const Phi& measured, const PhiCov& r, KinematicState& x, Kin
 }
 
 }  // namespace
-
-Real wrap_angle(Real angle) {
-  // remainder() is exact and returns [-pi, pi]; -pi moves to the other end of the interval.
-  Real wrapped = std::remainder(angle, 2 * kPi);
-  if (wrapped <= -kPi) wrapped += 2 * kPi;
-  return wrapped;
-}
 
 const char* motion_model_name(MotionModel m) {
   switch (m) {

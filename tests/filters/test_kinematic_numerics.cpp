@@ -14,7 +14,6 @@ using namespace moccd;
 namespace {
 
 constexpr Real kDt = 0.04;
-constexpr Real kPi = 3.14159265358979323846;
 constexpr Real kNaN = std::numeric_limits<Real>::quiet_NaN();
 constexpr Real kInf = std::numeric_limits<Real>::infinity();
 

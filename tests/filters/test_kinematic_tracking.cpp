@@ -14,7 +14,6 @@ using namespace moccd;
 namespace {
 
 constexpr Real kDt = 0.04;  // 25 frames per second
-constexpr Real kPi = 3.14159265358979323846;
 
 KinematicFilter started(MotionModel model, const Phi& phi) {
   KinematicFilter filter;
