@@ -49,6 +49,18 @@ Status load_text(const std::string& yaml, DaemonConfig& config, Message& error) 
   return status;
 }
 
+// yaml-cpp builds function-local static tables the first time it meets a construct (here a flow
+// sequence and the validation path); CppUTest would count that one-time allocation as a leak of
+// whichever test comes first, so parse such a document once before the tests run.
+const bool g_yaml_statics_built = [] {
+  DaemonConfig config;
+  Message error;
+  load_text("version: 1\nhal: v4l2\nv4l2:\n  devices: [/dev/video0]\n", config, error);
+  validate_daemon_config(config, false, error);
+  load_text("version: 1\nlibcamera: {}\n", config, error);
+  return true;
+}();
+
 }  // namespace
 
 // Threads allocate and free in other threads than the test's: CppUTest's leak table is not
