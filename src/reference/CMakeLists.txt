@@ -1,0 +1,3 @@
+# The reference methods of the paper's comparison (particle filter, 3D active contours). They run
+# on the evaluation host, not in the firmware loop: threads and heap are allowed here.
+moccd_folder_library(moccd_reference ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC moccd Threads::Threads)
