@@ -76,29 +76,35 @@ void smoothed_gradient_magnitude(const ImageView& image, Real sigma_px, std::vec
   }
   const float scale = 1.0f / static_cast<float>(image.max_value);
   for (float& v : kernel) v /= sum;
-  // Horizontal pass into scratch, vertical pass into out.magnitude (used as the smoothed image).
+  // Horizontal pass into scratch: each row converted once into a buffer padded by replication, so
+  // the inner loops carry no border tests (and vectorise).
   scratch.resize(n);
+  std::vector<float> row(static_cast<std::size_t>(w + 2 * radius));
+  for (int y = 0; y < h; ++y) {
+    for (int x = -radius; x < w + radius; ++x) {
+      row[static_cast<std::size_t>(x + radius)] = static_cast<float>(image.at(clamp_index(x, w), y)) * scale;
+    }
+    float* dst = &scratch[out.index(0, y)];
+    for (int x = 0; x < w; ++x) dst[x] = 0;
+    for (int i = 0; i <= 2 * radius; ++i) {
+      const float k = kernel[static_cast<std::size_t>(i)];
+      const float* src = &row[static_cast<std::size_t>(i)];
+      for (int x = 0; x < w; ++x) dst[x] += k * src[x];
+    }
+  }
+  // Vertical pass into out.smoothed, a row at a time.
+  out.smoothed.resize(n);
+  for (int y = 0; y < h; ++y) {
+    float* dst = &out.smoothed[out.index(0, y)];
+    for (int x = 0; x < w; ++x) dst[x] = 0;
+    for (int i = -radius; i <= radius; ++i) {
+      const float k = kernel[static_cast<std::size_t>(i + radius)];
+      const float* src = &scratch[out.index(0, clamp_index(y + i, h))];
+      for (int x = 0; x < w; ++x) dst[x] += k * src[x];
+    }
+  }
   out.magnitude.resize(n);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      float acc = 0;
-      for (int i = -radius; i <= radius; ++i) {
-        acc += kernel[static_cast<std::size_t>(i + radius)] * image.at(clamp_index(x + i, w), y);
-      }
-      scratch[out.index(x, y)] = acc * scale;
-    }
-  }
-  std::vector<float>& smooth = out.smoothed;
-  smooth.resize(n);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      float acc = 0;
-      for (int i = -radius; i <= radius; ++i) {
-        acc += kernel[static_cast<std::size_t>(i + radius)] * scratch[out.index(x, clamp_index(y + i, h))];
-      }
-      smooth[out.index(x, y)] = acc;
-    }
-  }
+  const std::vector<float>& smooth = out.smoothed;
   for (int y = 0; y < h; ++y) {
     const int ym = clamp_index(y - 1, h);
     const int yp = clamp_index(y + 1, h);

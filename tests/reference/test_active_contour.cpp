@@ -1,0 +1,161 @@
+// The 3D active contour reference method on the model's own silhouette: its energy has its
+// minimum at the true pose, the fits follow a slow motion from a coarse start inside the
+// three-filter framework, it is deterministic, and it stays finite on images without any edge.
+#include <algorithm>
+#include <cfenv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <vector>
+
+#include "moccd/reference/active_contour_method.hpp"
+#include "reference_fixtures.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace moccd;
+using namespace moccd::test;
+
+namespace {
+
+std::vector<TrackOutput> run_ac(ActiveContourMethod& method, const SlowSequence& seq, int frames) {
+  std::string error;
+  CHECK_TRUE(ok(method.init(seq.rig, seq.person, perturbed_start(seq.truth[0]), 0x7, error)));
+  std::vector<TrackOutput> outputs;
+  std::vector<double> step_ms, cpu_ms;
+  for (int f = 0; f < frames; ++f) {
+    TrackOutput out;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    CHECK_TRUE(ok(method.step(static_cast<std::uint64_t>(f), stamp(f), seq.frames[static_cast<std::size_t>(f)].views, out)));
+    cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
+    step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    outputs.push_back(out);
+  }
+  std::sort(step_ms.begin(), step_ms.end());
+  std::sort(cpu_ms.begin(), cpu_ms.end());
+  if (frames >= 10) {
+    std::printf("ac: median step %.1f ms wall, %.1f ms cpu over %d frames\n", step_ms[step_ms.size() / 2],
+                cpu_ms[cpu_ms.size() / 2], frames);
+  }
+  return outputs;
+}
+
+}  // namespace
+
+TEST_GROUP(ActiveContour) {
+  void teardown() override { std::feclearexcept(FE_UNDERFLOW); }
+};
+
+// Measured with the defaults: from a start 4.7 cm off, mean error 0.5 cm over frames 5 to 19,
+// worst point 1.0 cm.
+TEST(ActiveContour, TracksASlowMotionFromACoarseStart) {
+  SlowSequence seq(20);
+  ActiveContourMethod ac{ActiveContourParams{}};
+  const std::vector<TrackOutput> outputs = run_ac(ac, seq, 20);
+  double worst_late = 0, mean_late = 0;
+  for (int f = 0; f < 20; ++f) {
+    const TrackOutput& out = outputs[static_cast<std::size_t>(f)];
+    CHECK_TRUE(out.pose_valid);
+    CHECK_TRUE(out.state == TrackState::kTracking);
+    CHECK_TRUE(output_finite(out));
+    CHECK_TRUE(out.winner >= 0 && out.winner < 3);
+    CHECK_TRUE(out.separation > 0.04);  // on the silhouette's edges (0.065 at the truth)
+    const PointErrors e = point_errors(out.phi, seq.truth[static_cast<std::size_t>(f)], seq.person);
+    if (f >= 5) {
+      worst_late = std::max(worst_late, e.max());
+      mean_late += (e.p1 + e.p2 + e.p3) / 3 / 15;
+    }
+  }
+  std::printf("ac: frames 5-19 mean %.4f m, worst %.4f m\n", mean_late, worst_late);
+  CHECK_TRUE(mean_late < 0.015);
+  CHECK_TRUE(worst_late < 0.03);
+}
+
+// At the fine scale the energy is lowest at the true pose: every parameter moved by a few pixels'
+// worth raises it. (At the coarse scale 2 cm of depth changes it by 0.03 %: that scale only
+// brings the curve within reach of the fine one.)
+TEST(ActiveContour, EnergyIsLowestAtTheTruePose) {
+  SlowSequence seq(1);
+  ActiveContourMethod ac{ActiveContourParams{}};
+  std::string error;
+  CHECK_TRUE(ok(ac.init(seq.rig, seq.person, seq.truth[0], 0x7, error)));
+  ac.set_images(seq.frames[0].views);
+  const Phi steps = (Phi() << 0.01, 0.01, 0.02, 0.03, 0.03, 0.05, 0.05, 0.005, 0.005).finished();
+  for (int scale = 1; scale < 2; ++scale) {
+    const Real at_truth = ac.energy(seq.truth[0], scale, nullptr, nullptr, nullptr, nullptr, nullptr);
+    for (int i = 0; i < kPhiDim; ++i) {
+      for (int sign = -1; sign <= 1; sign += 2) {
+        Phi moved = seq.truth[0];
+        moved[i] += sign * steps[i];
+        const Real e = ac.energy(moved, scale, nullptr, nullptr, nullptr, nullptr, nullptr);
+        CHECK_TRUE(e > at_truth);
+      }
+    }
+  }
+  // A fit at the fine scale started at the truth stays there (measured: 4 mm). The whole
+  // coarse-to-fine fit does not: the coarse scale narrows the fingers and the tip, which moves the
+  // limb away in depth (measured: 3.6 cm at 6 px, 2.0 cm after the fine scale).
+  const ActiveContourFit fine = ac.fit_at_scale(seq.truth[0], 1);
+  CHECK_TRUE(fine.usable);
+  CHECK_TRUE(point_errors(fine.phi, seq.truth[0], seq.person).max() < 0.008);
+  const ActiveContourFit fit = ac.fit(seq.truth[0]);
+  CHECK_TRUE(fit.usable);
+  CHECK_TRUE(point_errors(fit.phi, seq.truth[0], seq.person).max() < 0.03);
+}
+
+TEST(ActiveContour, IsDeterministic) {
+  SlowSequence seq(4);
+  ActiveContourMethod a{ActiveContourParams{}};
+  ActiveContourMethod b{ActiveContourParams{}};
+  const std::vector<TrackOutput> ra = run_ac(a, seq, 4);
+  const std::vector<TrackOutput> rb = run_ac(b, seq, 4);
+  for (int f = 0; f < 4; ++f) {
+    for (int i = 0; i < kPhiDim; ++i) CHECK_TRUE(ra[static_cast<std::size_t>(f)].phi[i] == rb[static_cast<std::size_t>(f)].phi[i]);
+    LONGS_EQUAL(ra[static_cast<std::size_t>(f)].winner, rb[static_cast<std::size_t>(f)].winner);
+  }
+}
+
+// Flat images: no edge, the energy is the internal terms alone; cameras without images: no fit
+// (state lost, no valid pose). Nothing is ever NaN, and the method picks the track up again.
+TEST(ActiveContour, StaysFiniteOnFlatAndBlankImages) {
+  SlowSequence seq(1);
+  FlatViews flat(seq.rig, 128);
+  FlatViews black(seq.rig, 0);
+  const ImageView blank[capacity::kMaxCameras] = {};
+  ActiveContourMethod ac{ActiveContourParams{}};
+  std::string error;
+  CHECK_TRUE(ok(ac.init(seq.rig, seq.person, seq.truth[0], 0x7, error)));
+  const ImageView* frames[] = {flat.views, black.views, blank, flat.views, blank, seq.frames[0].views};
+  for (int f = 0; f < 6; ++f) {
+    TrackOutput out;
+    CHECK_TRUE(ok(ac.step(static_cast<std::uint64_t>(f), stamp(f), frames[f], out)));
+    CHECK_TRUE(output_finite(out));
+    if (frames[f] == blank) {
+      CHECK_FALSE(out.pose_valid);
+      CHECK_TRUE(out.state == TrackState::kLost);
+    } else if (f < 5) {
+      DOUBLES_EQUAL(0, out.separation, 1e-12);
+      CHECK_TRUE(point_errors(out.phi, seq.truth[0], seq.person).max() < 0.3);
+    } else {
+      CHECK_TRUE(out.pose_valid);
+      CHECK_TRUE(point_errors(out.phi, seq.truth[0], seq.person).max() < 0.03);
+    }
+  }
+}
+
+TEST(ActiveContour, RefusesBadParametersAndRigs) {
+  const Rig rig = make_test_rig(3);
+  std::string error;
+  ActiveContourParams params;
+  params.scale_count = 0;
+  ActiveContourMethod none{params};
+  CHECK_TRUE(none.init(rig, test_person(), test_phi(), 0x7, error) == Status::kInvalidArgument);
+  ActiveContourMethod ac{ActiveContourParams{}};
+  CHECK_TRUE(ac.init(rig, test_person(), test_phi(), 0x0, error) == Status::kInvalidArgument);
+  TrackOutput out;
+  const ImageView blank[capacity::kMaxCameras] = {};
+  CHECK_TRUE(ac.step(0, 0, blank, out) == Status::kInvalidArgument);  // never initialised
+  STRCMP_EQUAL("ac", make_active_contour_method(ActiveContourParams{})->name());
+}
