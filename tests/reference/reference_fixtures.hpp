@@ -15,6 +15,15 @@ namespace test {
 
 constexpr double kFps = 25;
 
+// The sanitizer build (host-debug, unoptimised) is some hundred times slower on these methods: it
+// runs the tracking tests on a few frames and checks only what those frames can show (finite
+// output, valid pose); the accuracy figures are checked in the optimised builds.
+#ifdef NDEBUG
+constexpr bool kOptimisedBuild = true;
+#else
+constexpr bool kOptimisedBuild = false;
+#endif
+
 inline std::uint64_t stamp(int frame) { return static_cast<std::uint64_t>(frame * 1e9 / kFps); }
 
 // A slow lateral and turning motion: the elbow moves 2 mm and the hand turns 0.01 rad a frame

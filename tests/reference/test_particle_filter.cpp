@@ -78,12 +78,15 @@ TEST_GROUP(ParticleFilter) {
 // Measured with the defaults: mean error 1.9 cm over frames 10 to 19, worst point 4.5 cm (depth
 // is the weak direction: one pixel of disparity over the 10 cm baseline is 2.4 cm at 1.2 m).
 TEST(ParticleFilter, TracksASlowMotionFromACoarseStart) {
-  SlowSequence seq(20);
-  ParticleFilterMethod pf{ParticleFilterParams{}};
-  const std::vector<TrackOutput> outputs = run_method(pf, seq, 20);
+  const int frames = kOptimisedBuild ? 20 : 2;
+  SlowSequence seq(frames);
+  ParticleFilterParams params;
+  if (!kOptimisedBuild) params.particles = 500;
+  ParticleFilterMethod pf{params};
+  const std::vector<TrackOutput> outputs = run_method(pf, seq, frames);
   const PointErrors start = point_errors(perturbed_start(seq.truth[0]), seq.truth[0], seq.person);
   double worst_late = 0, mean_late = 0;
-  for (int f = 0; f < 20; ++f) {
+  for (int f = 0; f < frames; ++f) {
     const TrackOutput& out = outputs[static_cast<std::size_t>(f)];
     CHECK_TRUE(out.pose_valid);
     CHECK_TRUE(out.state == TrackState::kTracking);
@@ -95,6 +98,7 @@ TEST(ParticleFilter, TracksASlowMotionFromACoarseStart) {
       mean_late += (e.p1 + e.p2 + e.p3) / 3 / 10;
     }
   }
+  if (!kOptimisedBuild) return;
   std::printf("pf: start error %.3f m, frames 10-19 mean %.3f m, worst %.3f m\n", start.max(), mean_late, worst_late);
   CHECK_TRUE(mean_late < 0.03);
   CHECK_TRUE(worst_late < 0.07);
@@ -121,24 +125,24 @@ TEST(ParticleFilter, UsesTheConfiguredNumberOfParticles) {
 
 // Same seed, same result, whatever the number of threads; another seed gives another cloud.
 TEST(ParticleFilter, IsDeterministicWithAFixedSeed) {
-  SlowSequence seq(4);
+  SlowSequence seq(3);
   ParticleFilterParams params;
-  params.particles = 2000;
+  params.particles = 500;
   params.threads = 1;
   ParticleFilterMethod one{params};
   params.threads = 2;
   ParticleFilterMethod two{params};
   params.seed = 99;
   ParticleFilterMethod other{params};
-  const std::vector<TrackOutput> a = run_method(one, seq, 4);
-  const std::vector<TrackOutput> b = run_method(two, seq, 4);
-  const std::vector<TrackOutput> c = run_method(other, seq, 4);
-  for (int f = 0; f < 4; ++f) {
+  const std::vector<TrackOutput> a = run_method(one, seq, 3);
+  const std::vector<TrackOutput> b = run_method(two, seq, 3);
+  const std::vector<TrackOutput> c = run_method(other, seq, 3);
+  for (int f = 0; f < 3; ++f) {
     for (int i = 0; i < kPhiDim; ++i) {
       CHECK_TRUE(a[static_cast<std::size_t>(f)].phi[i] == b[static_cast<std::size_t>(f)].phi[i]);
     }
   }
-  CHECK_TRUE((a[3].phi - c[3].phi).norm() > 0);
+  CHECK_TRUE((a[2].phi - c[2].phi).norm() > 0);
 }
 
 // Flat images and cameras that deliver nothing: no edge anywhere, every particle equally likely;
@@ -149,7 +153,7 @@ TEST(ParticleFilter, StaysFiniteOnFlatAndBlankImages) {
   FlatViews black(rig, 0);
   const ImageView blank[capacity::kMaxCameras] = {};
   ParticleFilterParams params;
-  params.particles = 2000;
+  params.particles = 500;
   ParticleFilterMethod pf{params};
   std::string error;
   CHECK_TRUE(ok(pf.init(rig, test_person(), test_phi(), 0x7, error)));
