@@ -14,6 +14,7 @@ host_packages=(
   libsodium-dev            # pose stream: HMAC-SHA256 authentication
   libcamera-dev            # libcamera capture backend (hal/libcamera)
   cpputest                 # unit tests
+  python3                  # tests and scripts: the evaluation end-to-end test, results report
   libgsl-dev               # tests: GSL's Akima interpolation as the reference
   libopencv-dev            # tests: cv::projectPoints as the reference; renderer: reads photographs
   opencv-doc               # renderer: real photographs for cluttered backgrounds

@@ -1,0 +1,18 @@
+# moccd-eval: runs a method on sequences through the file HAL and scores it (paper section 5).
+# Host tool: OpenCV writes the PNG overlays and plots.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+set(libs moccd_eval moccd_hal_file moccd_io Threads::Threads ${OpenCV_LIBS})
+if(TARGET moccd_reference)
+  list(APPEND libs moccd_reference)
+endif()
+moccd_folder_executable(${CMAKE_CURRENT_SOURCE_DIR} LIBS ${libs})
+if(TARGET moccd_reference)
+  target_compile_definitions(moccd-eval PRIVATE MOCCD_HAVE_REFERENCE=1)
+endif()
+
+# End to end: a tiny sequence written by the test, one run, the JSON checked, the error cases.
+# Needs python3 (scripts/setup.sh installs it).
+if(MOCCD_BUILD_TESTS)
+  add_test(NAME moccd_eval.end_to_end
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/eval_tool/end_to_end.sh $<TARGET_FILE:moccd-eval>)
+endif()

@@ -1,0 +1,37 @@
+#include "method_factory.hpp"
+
+#include "moccd/moccd_method.hpp"
+
+// The reference methods are built when their folder is (src/reference), each when its header is
+// there.
+#if MOCCD_HAVE_REFERENCE && __has_include("moccd/reference/particle_filter_method.hpp")
+#include "moccd/reference/particle_filter_method.hpp"
+#define MOCCD_HAVE_PF 1
+#endif
+#if MOCCD_HAVE_REFERENCE && __has_include("moccd/reference/active_contour_method.hpp")
+#include "moccd/reference/active_contour_method.hpp"
+#define MOCCD_HAVE_AC 1
+#endif
+
+namespace moccd {
+namespace eval {
+
+std::unique_ptr<TrackingMethod> make_method(const EvalOptions& options, std::string& error) {
+  if (options.method == "moccd") {
+    TrackerConfig config;
+    config.model_count = static_cast<int>(options.filters.size());
+    for (int i = 0; i < config.model_count; ++i) config.models[i] = options.filters[i];
+    return std::make_unique<MoccdMethod>(config);
+  }
+#if MOCCD_HAVE_PF
+  if (options.method == "pf") return make_particle_filter_method(ParticleFilterParams{});
+#endif
+#if MOCCD_HAVE_AC
+  if (options.method == "ac") return make_active_contour_method(ActiveContourParams{});
+#endif
+  error = "--method " + options.method + ": this method is not part of this build";
+  return nullptr;
+}
+
+}  // namespace eval
+}  // namespace moccd

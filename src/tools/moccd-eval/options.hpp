@@ -1,0 +1,36 @@
+// Command line of moccd-eval.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "moccd/kinematic_filter.hpp"
+
+namespace moccd {
+namespace eval {
+
+struct EvalOptions {
+  std::string method = "moccd";  // moccd | pf | ac
+  // The bank, in the order given; the default is the paper's best variant.
+  std::vector<MotionModel> filters = {MotionModel::kConstantAcceleration,
+                                      MotionModel::kConstantVelocity,
+                                      MotionModel::kConstantPosition};
+  std::vector<int> cameras;  // empty: every camera of each sequence's rig
+  std::string json_file, plot_file, overlay_dir;
+  int overlay_every = 10;  // with --overlay: every Nth frame (1: all)
+  int threads = 0;         // 0: all cores
+  bool help = false;
+  std::vector<std::string> sequence_dirs;
+};
+
+// Parses argv. false with a reason in `error` on an unknown option, a missing or bad value, or no
+// sequence. --help sets help and needs nothing else.
+bool parse_options(int argc, const char* const argv[], EvalOptions& options, std::string& error);
+
+const char* usage_text();
+
+std::string filters_text(const std::vector<MotionModel>& filters);  // "ca,cv,cp"
+std::string cameras_text(const std::vector<int>& cameras);          // "0,1" or "all"
+
+}  // namespace eval
+}  // namespace moccd

@@ -1,0 +1,139 @@
+#include "sequence_run.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+
+#include "file/file_capture.hpp"
+#include "method_factory.hpp"
+#include "overlay.hpp"
+
+namespace moccd {
+namespace eval {
+
+bool prepare_sequence(const std::string& dir, const EvalOptions& options, SequenceJob& job,
+                      std::string& error) {
+  job.dir = dir;
+  while (job.dir.size() > 1 && job.dir.back() == '/') job.dir.pop_back();
+  struct stat st;
+  if (::stat(job.dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    error = job.dir + ": not a readable sequence folder (no such directory)";
+    return false;
+  }
+  std::string reason;
+  if (!ok(load_sequence(job.dir, job.info, job.rig, reason))) {
+    error = job.dir + ": " + reason;
+    return false;
+  }
+  std::vector<GroundTruthRow> rows;
+  if (!ok(load_ground_truth(job.dir, rows, reason))) {
+    error = job.dir + ": " + reason;
+    return false;
+  }
+  for (const GroundTruthRow& row : rows) {
+    if (row.frame >= job.info.frames) break;  // rows past the last frame score nothing
+    job.truth.add(row.frame, row.points);
+  }
+  if (options.cameras.empty()) {
+    job.camera_mask = static_cast<std::uint8_t>((1u << job.rig.camera_count) - 1u);
+  } else {
+    job.camera_mask = 0;
+    for (const int c : options.cameras) {
+      if (c >= job.rig.camera_count) {
+        error = job.dir + ": --cameras asks for camera " + std::to_string(c) + " but rig.yaml has " +
+                std::to_string(job.rig.camera_count) + " cameras";
+        return false;
+      }
+      job.camera_mask = static_cast<std::uint8_t>(job.camera_mask | (1u << c));
+    }
+  }
+  return true;
+}
+
+SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
+                         std::atomic<long>& frames_done) {
+  SequenceRun run;
+  SequenceScorer scorer(job.info.name);
+  const auto finish = [&](const std::string& error) {
+    run.error = error;
+    run.score = scorer.result();
+    return run;
+  };
+
+  hal::FileCaptureConfig config;
+  config.sequence_dir = job.dir;
+  config.camera_mask = job.camera_mask;
+  // Large (a frame pool and its bookkeeping): on the heap, one per running sequence.
+  auto capture = std::make_unique<hal::FileCapture>(config);
+  if (!ok(capture->init_status()) || !ok(capture->start())) {
+    return finish(job.dir + ": " + capture->last_error().c_str());
+  }
+
+  std::string error;
+  std::unique_ptr<TrackingMethod> method = make_method(options, error);
+  if (method == nullptr) return finish(error);
+  if (!ok(method->init(job.rig, job.info.person, job.info.init, job.camera_mask, error))) {
+    return finish(job.dir + ": " + method->name() + " init failed: " + error);
+  }
+
+  std::unique_ptr<OverlayWriter> overlay;
+  if (!options.overlay_dir.empty()) {
+    overlay = std::make_unique<OverlayWriter>(options.overlay_dir, job.info.name, job.rig,
+                                              job.info.person);
+    if (!overlay->ready(error)) return finish(error);
+  }
+
+  run.step_ms.reserve(static_cast<std::size_t>(job.info.frames));
+  std::uint64_t errors_seen = 0;
+  for (;;) {
+    const hal::FrameSet* set = nullptr;
+    const Status got = capture->acquire(&set, 1000);
+    if (got == Status::kEndOfStream) break;
+    if (!ok(got)) {
+      capture->stop();
+      return finish(job.dir + ": " + capture->last_error().c_str());
+    }
+    if (capture->stats().errors > errors_seen) {
+      run.missing_images += static_cast<int>(capture->stats().errors - errors_seen);
+      errors_seen = capture->stats().errors;
+      if (run.first_missing.empty()) run.first_missing = capture->last_error().c_str();
+    }
+    ImageView images[capacity::kMaxCameras];
+    const int cameras = std::min(set->camera_count, capacity::kMaxCameras);
+    for (int c = 0; c < cameras; ++c) {
+      if (set->cameras[c].present) images[c] = set->cameras[c].image;
+    }
+    TrackOutput out;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Status stepped = method->step(set->frame_index, set->timestamp_ns, images, out);
+    const auto t1 = std::chrono::steady_clock::now();
+    run.step_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    if (!ok(stepped)) {
+      capture->release(set);
+      capture->stop();
+      return finish(job.dir + ": frame " + std::to_string(set->frame_index) + ": " +
+                    method->name() + " step failed (" + status_name(stepped) + ")");
+    }
+    const int frame = static_cast<int>(set->frame_index);
+    const LimbPoints* truth = job.truth.at(frame);
+    scorer.add_frame(out.points, out.pose_valid, truth);
+    if (overlay != nullptr && frame % options.overlay_every == 0) {
+      if (!overlay->write(frame, images, job.camera_mask, out, truth, error)) {
+        capture->release(set);
+        capture->stop();
+        return finish(error);
+      }
+      run.overlays_written += overlay->cameras_written();
+    }
+    capture->release(set);
+    frames_done.fetch_add(1, std::memory_order_relaxed);
+  }
+  capture->stop();
+  run.score = scorer.result();
+  return run;
+}
+
+}  // namespace eval
+}  // namespace moccd

@@ -1,0 +1,44 @@
+// One sequence of the evaluation: read and checked up front (so that a bad path fails before any
+// work), then replayed through the file HAL into the method, every frame scored.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "moccd/eval/scoring.hpp"
+#include "moccd/io/sequence.hpp"
+#include "moccd/rig.hpp"
+#include "options.hpp"
+
+namespace moccd {
+namespace eval {
+
+struct SequenceJob {
+  std::string dir;  // without a trailing '/'
+  SequenceInfo info;
+  Rig rig;
+  GroundTruth truth;
+  std::uint8_t camera_mask = 0;  // cameras the method uses (and the HAL reads)
+};
+
+struct SequenceRun {
+  SequenceScore score;
+  std::vector<double> step_ms;  // time of method.step() per frame
+  int missing_images = 0;       // images the HAL could not deliver
+  std::string first_missing;    // its reason, naming the file
+  int overlays_written = 0;
+  std::string error;  // non-empty: the sequence could not be run to its end
+};
+
+// Reads sequence.yaml, rig.yaml and groundtruth.csv and checks the cameras asked for.
+bool prepare_sequence(const std::string& dir, const EvalOptions& options, SequenceJob& job,
+                      std::string& error);
+
+// frames_done is advanced after every frame, for the progress display.
+SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
+                         std::atomic<long>& frames_done);
+
+}  // namespace eval
+}  // namespace moccd

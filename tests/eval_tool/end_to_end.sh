@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# End-to-end test of moccd-eval (CTest): a tiny sequence written here, one run with every output,
+# the JSON report checked for its keys and their meaning, and the error cases (bad options, a
+# missing or unreadable sequence) checked for their exit status and a message naming the path.
+set -uo pipefail
+eval_exe="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+work="$(mktemp -d /tmp/moccd-eval-test.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+python3 "$here/make_tiny_sequence.py" "$work/seq" || { echo "FAIL: cannot write the sequence"; exit 1; }
+
+# 1. A full run; a trailing '/' on the path is allowed.
+"$eval_exe" "$work/seq/" --filters cv,ca --threads 1 --json "$work/r.json" --plot "$work/r.svg" \
+  --overlay "$work/ov" --overlay-every 2 > "$work/out.txt" 2> "$work/err.txt"
+rc=$?
+[ "$rc" -eq 0 ] || { fail "run exited with $rc"; cat "$work/out.txt" "$work/err.txt"; }
+grep -q "recognition rate" "$work/out.txt" || fail "no recognition rate in the table"
+grep -q "tiny_lateral" "$work/out.txt" || fail "no sequence row in the table"
+python3 - "$work/r.json" <<'PY' || fail "JSON report"
+import json, sys
+r = json.load(open(sys.argv[1]))
+def need(cond, what):
+    if not cond:
+        print("JSON:", what); sys.exit(1)
+for k in ("recognition_rate", "buckets", "sequences", "ms_per_frame", "method", "filters",
+          "cameras", "threads"):
+    need(k in r, "missing key " + k)
+need(0.0 <= r["recognition_rate"] <= 1.0, "recognition_rate outside 0..1")
+need(r["method"] == "moccd", "method")
+need(r["filters"] == ["cv", "ca"], "filters in the order given")
+need(r["cameras"] == [0, 1, 2], "cameras default to all")
+need(r["threads"] == 1, "threads")
+need(r["ms_per_frame"] > 0, "ms_per_frame")
+for p in ("p1", "p2", "p3"):
+    need(len(r["buckets"][p]) == 5 and sum(r["buckets"][p]) == 1, "buckets of " + p)
+s = r["sequences"]
+need(len(s) == 1, "one sequence")
+s = s[0]
+need(s["name"] == "tiny_lateral" and s["frames"] == 6, "name, frames")
+need(s["scored_frames"] == 5, "frame 3 has no ground truth: 5 scored frames")
+need(isinstance(s["lost_frames"], int) and 0 <= s["lost_frames"] <= 6, "lost_frames")
+need(all(s["mean_error_m"][p] >= 0 for p in ("p1", "p2", "p3")), "mean_error_m")
+insufficient = sum(r["buckets"][p][4] for p in ("p1", "p2", "p3"))
+need(abs(r["recognition_rate"] - (3 - insufficient) / 3.0) < 1e-9, "rate matches the buckets")
+PY
+grep -q "<svg" "$work/r.svg" || fail "no SVG histogram"
+[ -f "$work/ov/tiny_lateral/cam0_000000.png" ] || fail "no overlay of frame 0"
+[ -f "$work/ov/tiny_lateral/cam2_000004.png" ] || fail "no overlay of frame 4 camera 2"
+[ ! -e "$work/ov/tiny_lateral/cam0_000001.png" ] || fail "overlay of frame 1 with --overlay-every 2"
+
+# 2. Two cameras and a PNG plot.
+"$eval_exe" "$work/seq" --cameras 0,1 --threads 1 --json "$work/c.json" --plot "$work/c.png" \
+  > /dev/null 2>&1 || fail "two-camera run"
+python3 -c "import json,sys; r=json.load(open(sys.argv[1])); sys.exit(r['cameras'] != [0, 1])" \
+  "$work/c.json" || fail "cameras 0,1 in the JSON"
+head -c 8 "$work/c.png" | od -An -c | grep -q "P   N   G" || fail "--plot .png is not a PNG"
+
+# 3. Errors: non-zero exit, and the reason names what is wrong.
+expect_error() {  # expected-text args...
+  local expected="$1"; shift
+  "$eval_exe" "$@" > "$work/e.out" 2> "$work/e.err"
+  local code=$?
+  [ "$code" -ne 0 ] || fail "'$*' exited with 0"
+  grep -qF -- "$expected" "$work/e.err" || { fail "'$*': message lacks '$expected'"; cat "$work/e.err"; }
+}
+expect_error "$work/nowhere" "$work/nowhere"
+expect_error "$work/nowhere" "$work/seq" "$work/nowhere/"
+mkdir -p "$work/empty"
+expect_error "$work/empty" "$work/empty"
+expect_error "--bogus" --bogus "$work/seq"
+expect_error "'cx'" --filters cv,cx "$work/seq"
+expect_error "twice" --filters cv,cv "$work/seq"
+expect_error "--cameras 0,7" --cameras 0,7 "$work/seq"
+expect_error "--threads" --threads 0 "$work/seq"
+expect_error "--method" --method kalman "$work/seq"
+expect_error "SEQUENCE_DIR" --json "$work/x.json"
+cp -r "$work/seq" "$work/broken" && rm "$work/broken/cam1/000002.pgm"
+expect_error "$work/broken/cam1/000002.pgm" --threads 1 "$work/broken"
+"$eval_exe" --help | grep -q -- "--filters" || fail "--help"
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "moccd-eval end to end: ok"
