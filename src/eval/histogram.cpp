@@ -106,7 +106,7 @@ Drawing histogram_drawing(const Summary& summary, const std::string& title) {
 
   // Legend, top right inside the plot.
   for (int p = 0; p < kPointCount; ++p) {
-    const double lx = x0 + plot_w - 190 + p * 64, ly = kTop - 22;
+    const double lx = x0 + plot_w - 246 + p * 84, ly = kTop - 22;
     d.boxes.push_back({lx, ly - 10, 12, 12, kPointColour[p]});
     static const char* const kLegend[kPointCount] = {"p1 elbow", "p2 wrist", "p3 tip"};
     d.labels.push_back({lx + 16, ly, 11, Anchor::kStart, kLegend[p], kBlack});
