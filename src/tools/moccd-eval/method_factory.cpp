@@ -27,7 +27,13 @@ std::unique_ptr<TrackingMethod> make_method(const EvalOptions& options, std::str
   if (options.method == "pf") return make_particle_filter_method(ParticleFilterParams{});
 #endif
 #if MOCCD_HAVE_AC
-  if (options.method == "ac") return make_active_contour_method(ActiveContourParams{});
+  if (options.method == "ac") {
+    // The same Kalman filter framework as the MOCCD: the bank comes from --filters too.
+    ActiveContourParams params;
+    params.model_count = static_cast<int>(options.filters.size());
+    for (int i = 0; i < params.model_count; ++i) params.models[i] = options.filters[i];
+    return make_active_contour_method(params);
+  }
 #endif
   error = "--method " + options.method + ": this method is not part of this build";
   return nullptr;

@@ -90,7 +90,7 @@ const char* usage_text() {
          "  --method moccd|pf|ac   method to run (default moccd; pf: particle filter, ac: 3D\n"
          "                         active contours)\n"
          "  --filters LIST         Kalman filter bank, comma-separated subset of cp,cv,ca in the\n"
-         "                         order of the bank (default ca,cv,cp)\n"
+         "                         order of the bank (default ca,cv,cp); used by moccd and ac\n"
          "  --cameras LIST         comma-separated camera indices to use, e.g. 0,1 (default all)\n"
          "  --json FILE            write the report as JSON\n"
          "  --plot FILE            write the histogram (SVG; PNG when FILE ends in .png)\n"
