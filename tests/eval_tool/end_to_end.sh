@@ -14,7 +14,7 @@ python3 "$here/make_tiny_sequence.py" "$work/seq" || { echo "FAIL: cannot write 
 
 # 1. A full run; a trailing '/' on the path is allowed.
 "$eval_exe" "$work/seq/" --filters cv,ca --threads 1 --json "$work/r.json" --plot "$work/r.svg" \
-  --overlay "$work/ov" --overlay-every 2 > "$work/out.txt" 2> "$work/err.txt"
+  --overlay "$work/ov" --overlay-every 2 --trace "$work/t.csv" > "$work/out.txt" 2> "$work/err.txt"
 rc=$?
 [ "$rc" -eq 0 ] || { fail "run exited with $rc"; cat "$work/out.txt" "$work/err.txt"; }
 grep -q "recognition rate" "$work/out.txt" || fail "no recognition rate in the table"
@@ -45,6 +45,16 @@ need(isinstance(s["lost_frames"], int) and 0 <= s["lost_frames"] <= 6, "lost_fra
 need(all(s["mean_error_m"][p] >= 0 for p in ("p1", "p2", "p3")), "mean_error_m")
 insufficient = sum(r["buckets"][p][4] for p in ("p1", "p2", "p3"))
 need(abs(r["recognition_rate"] - (3 - insufficient) / 3.0) < 1e-9, "rate matches the buckets")
+PY
+python3 - "$work/t.csv" <<'PY' || fail "trace CSV"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 6, "one trace row per frame"
+assert [int(r["frame"]) for r in rows] == list(range(6)), "frames in order"
+assert rows[3]["error_p1_m"] == "", "frame 3 has no ground truth: no error"
+assert all(float(r["error_p2_m"]) >= 0 for r in rows if r["error_p2_m"]), "errors"
+assert all(r["state"] in ("tracking", "degraded", "lost") for r in rows), "states"
+assert all((r["state"] == "lost") == (r["pose_valid"] == "0") for r in rows), "lost means no pose"
 PY
 grep -q "<svg" "$work/r.svg" || fail "no SVG histogram"
 [ -f "$work/ov/tiny_lateral/cam0_000000.png" ] || fail "no overlay of frame 0"

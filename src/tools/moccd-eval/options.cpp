@@ -97,6 +97,8 @@ const char* usage_text() {
          "  --overlay DIR          write PNG images of each camera with the fitted contour and the\n"
          "                         ground truth, DIR/<sequence>/cam<c>_<frame>.png\n"
          "  --overlay-every N      with --overlay: every Nth frame (default 10; 1: all frames)\n"
+         "  --trace FILE           write one CSV row per sequence and frame: state, winning\n"
+         "                         model, quality figures and the error of p1, p2, p3 (m)\n"
          "  --threads N            sequences run in parallel on N threads (default: all cores;\n"
          "                         1 for timing)\n"
          "  --help                 this text\n"
@@ -130,7 +132,7 @@ bool parse_options(int argc, const char* const argv[], EvalOptions& o, std::stri
     }
     static const char* const kWithValue[] = {"--method", "--filters", "--cameras", "--json",
                                              "--plot", "--overlay", "--overlay-every",
-                                             "--threads"};
+                                             "--threads", "--trace"};
     bool known = false;
     for (const char* k : kWithValue) known = known || name == k;
     if (!known) {
@@ -163,6 +165,8 @@ bool parse_options(int argc, const char* const argv[], EvalOptions& o, std::stri
       o.json_file = value;
     } else if (name == "--plot") {
       o.plot_file = value;
+    } else if (name == "--trace") {
+      o.trace_file = value;
     } else if (name == "--overlay") {
       o.overlay_dir = value;
     } else if (name == "--overlay-every") {

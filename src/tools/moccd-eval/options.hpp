@@ -16,7 +16,7 @@ struct EvalOptions {
                                       MotionModel::kConstantVelocity,
                                       MotionModel::kConstantPosition};
   std::vector<int> cameras;  // empty: every camera of each sequence's rig
-  std::string json_file, plot_file, overlay_dir;
+  std::string json_file, plot_file, overlay_dir, trace_file;
   int overlay_every = 10;  // with --overlay: every Nth frame (1: all)
   int threads = 0;         // 0: all cores
   bool help = false;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <memory>
 
 #include "file/file_capture.hpp"
@@ -50,6 +51,32 @@ bool prepare_sequence(const std::string& dir, const EvalOptions& options, Sequen
     }
   }
   return true;
+}
+
+std::string trace_csv(const std::vector<SequenceRun>& runs) {
+  std::string text =
+      "sequence,frame,state,pose_valid,winner_model,rule,confirmation,separation,"
+      "prediction_distance,iterations,converged,failure,cameras_used,error_p1_m,error_p2_m,"
+      "error_p3_m\n";
+  char line[512];
+  for (const SequenceRun& run : runs) {
+    for (const FrameTrace& row : run.trace) {
+      const TrackOutput& o = row.out;
+      char errors[96] = ",,";
+      if (row.has_truth) {
+        std::snprintf(errors, sizeof errors, "%.4f,%.4f,%.4f", row.error_m[0], row.error_m[1],
+                      row.error_m[2]);
+      }
+      std::snprintf(line, sizeof line, "%s,%d,%s,%d,%s,%s,%.3f,%.3f,%.3f,%d,%d,%s,%d,%s\n",
+                    run.score.name.c_str(), row.frame, track_state_name(o.state),
+                    o.pose_valid ? 1 : 0, o.winner >= 0 ? motion_model_name(o.winner_model) : "",
+                    wta_rule_name(o.rule), o.confirmation, o.separation, o.prediction_distance,
+                    o.iterations, o.converged ? 1 : 0, fit_failure_name(o.failure),
+                    o.cameras_used, errors);
+      text += line;
+    }
+  }
+  return text;
 }
 
 SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
@@ -119,6 +146,18 @@ SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
     const int frame = static_cast<int>(set->frame_index);
     const LimbPoints* truth = job.truth.at(frame);
     scorer.add_frame(out.points, out.pose_valid, truth);
+    if (!options.trace_file.empty()) {
+      FrameTrace row;
+      row.frame = frame;
+      row.out = out;
+      row.has_truth = truth != nullptr;
+      if (truth != nullptr) {
+        row.error_m[0] = (out.points.p1 - truth->p1).norm();
+        row.error_m[1] = (out.points.p2 - truth->p2).norm();
+        row.error_m[2] = (out.points.p3 - truth->p3).norm();
+      }
+      run.trace.push_back(row);
+    }
     if (overlay != nullptr && frame % options.overlay_every == 0) {
       if (!overlay->write(frame, images, job.camera_mask, out, truth, error)) {
         capture->release(set);

@@ -10,6 +10,7 @@
 #include "moccd/eval/scoring.hpp"
 #include "moccd/io/sequence.hpp"
 #include "moccd/rig.hpp"
+#include "moccd/track_output.hpp"
 #include "options.hpp"
 
 namespace moccd {
@@ -23,18 +24,30 @@ struct SequenceJob {
   std::uint8_t camera_mask = 0;  // cameras the method uses (and the HAL reads)
 };
 
+// One frame of --trace: what the method said and how far it was from the truth.
+struct FrameTrace {
+  int frame = 0;
+  TrackOutput out;
+  bool has_truth = false;
+  double error_m[kPointCount] = {0, 0, 0};
+};
+
 struct SequenceRun {
   SequenceScore score;
   std::vector<double> step_ms;  // time of method.step() per frame
   int missing_images = 0;       // images the HAL could not deliver
   std::string first_missing;    // its reason, naming the file
   int overlays_written = 0;
+  std::vector<FrameTrace> trace;  // filled with --trace only
   std::string error;  // non-empty: the sequence could not be run to its end
 };
 
 // Reads sequence.yaml, rig.yaml and groundtruth.csv and checks the cameras asked for.
 bool prepare_sequence(const std::string& dir, const EvalOptions& options, SequenceJob& job,
                       std::string& error);
+
+// The --trace CSV of all runs, in sequence order.
+std::string trace_csv(const std::vector<SequenceRun>& runs);
 
 // frames_done is advanced after every frame, for the progress display.
 SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
