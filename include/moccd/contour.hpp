@@ -26,6 +26,7 @@ struct ContourSample {
   Vec2 normal;       // unit normal, pointing out of the limb's silhouette
   Mat2x9 jacobian;   // d point / d phi
   Real arc_length;   // pixels along the curve from its start
+  Real width_px;     // the model's projected width across the limb here (0 at the fingertip)
   bool valid;        // false: projection failed or the point is outside the image
 };
 

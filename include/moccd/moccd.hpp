@@ -93,13 +93,19 @@ class Moccd {
   struct Moments {
     Real w, wi, wii;
   };
-  // What one camera contributes to the normal equations in one iteration.
+  // What one camera's pixels say in one iteration; its sample points' sums are in normal_sums_.
   struct CameraTerms {
-    PhiCov hessian;
-    Phi gradient;  // of -ln p (data part), at the current mean
     Real cost;
     int valid_samples;
     int pixels;
+  };
+  // One sample point's pixels reduced to two scalars: the information along the normal,
+  // sum (dm_v/dd)^2 / s_v, and the pull, sum (dm_v/dd)(I_v - m_v) / s_v. pull / information is
+  // the displacement (px) this point alone asks of the curve.
+  struct NormalSums {
+    bool used;
+    Real information, pull;
+    Real weight;  // robust weight of the last assembly, 0..1
   };
 
   static int camera_count(const Rig& rig);
@@ -108,7 +114,8 @@ class Moccd {
   bool sample_normals(int camera, const ImageView& image, const PhiCov& cov, int* saturated,
                       int* sampled);
   void local_statistics(int camera);
-  void accumulate(int camera, bool with_cost, CameraTerms& terms) const;
+  void accumulate(int camera, bool with_cost, CameraTerms& terms);
+  void assemble_normal_equations(const Rig& rig);
   Real confirmation_of(int camera) const;
   Real separation_of(int camera) const;
   void clamp_to_model_range(Phi& phi) const;
@@ -131,6 +138,8 @@ class Moccd {
                 [capacity::kMaxPixelsPerNormal];
   Moments moments_[2][capacity::kMaxSamplePoints];
   SideStats stats_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
+  NormalSums normal_sums_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
+  Real displacement_scratch_[capacity::kMaxCameras * capacity::kMaxSamplePoints];
   bool camera_active_[capacity::kMaxCameras] = {};
   PhiCov data_hessian_ = PhiCov::Zero();
   Phi data_gradient_ = Phi::Zero();

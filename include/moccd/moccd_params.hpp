@@ -21,6 +21,14 @@ struct MoccdParams {
   int max_half_window = 40;  // px; 2 h + 1 <= capacity::kMaxPixelsPerNormal
   int min_half_window = 4;   // px; keeps a few pixels of each side even when Sigma is tiny
 
+  // Inner side of the window: the pixels inside the silhouette reach at most this share of the
+  // model's projected width at the sample point (ContourSample::width_px), at least
+  // min_inner_reach_px. A forearm 1.75 m away is only 15 to 25 px wide, less than a window, and
+  // beyond its far edge lies background that is neither side of this edge. 0.8 leaves room for a
+  // limb somewhat narrower than the model; 0 lets the window run its full length.
+  Real inner_reach_of_width = 0.8;
+  Real min_inner_reach_px = 3.0;
+
   // Uncertainty of the curve along the normal, sigma = sqrt(n^T J Sigma J^T n), is clamped to this
   // range: below 0.5 px the erf assignment is sharper than the optics (blur, antialiasing).
   Real min_sigma_px = 0.5;
@@ -44,6 +52,16 @@ struct MoccdParams {
   // Regularising variance added to each side's variance (normalised grey units squared): sensor
   // noise of about 1 % of full scale, so a perfectly flat side does not give an infinite weight.
   Real variance_floor = 1e-4;
+
+  // Robust weighting of the sample points (see assemble_normal_equations in moccd.cpp): Tukey's
+  // biweight with c = robust_tukey_c times the robust scale of the points' displacements (1.4826
+  // times their median, at least robust_min_scale_px); 4.685 is the usual choice (95 % efficiency
+  // under Gaussian noise). Off by default (Hanek's plain CCD): on the rendered standard suite it
+  // did not help (recognition 66.7 % with c = 4.685 against 76.2 % without, moccd-eval, both with
+  // the inner reach below), so it stays a parameter to try on real footage. The floor keeps a
+  // converged fit, whose displacements are all tiny, from rejecting points for sub-pixel noise.
+  Real robust_tukey_c = 0;
+  Real robust_min_scale_px = 1.0;
 
   // Covariance contraction Sigma <- c Sigma + (1 - c) H^-1 (Hanek: c = 0.25).
   Real contraction = 0.25;

@@ -1,5 +1,6 @@
 #include "moccd/contour.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "moccd/akima.hpp"
@@ -105,6 +106,16 @@ Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour&
     sample.jacobian.row(0) = x.d.transpose();
     sample.jacobian.row(1) = y.d.transpose();
     sample.arc_length = s_k.v;
+    {
+      // Width across the limb: between the two outline points of each cross-section, i and
+      // kPoints - 1 - i, linear along the curve between control points.
+      const int i = std::min(curve_x.interval(s_k.v), kPoints - 2);
+      const auto width_at = [&](int c) {
+        return (out.control_points[c] - out.control_points[kPoints - 1 - c]).norm();
+      };
+      const Real t = std::clamp((s_k.v - s[i].v) / (s[i + 1].v - s[i].v), Real(0), Real(1));
+      sample.width_px = (1 - t) * width_at(i) + t * width_at(i + 1);
+    }
     Vec2 tangent(tx.v, ty.v);
     if (!(tangent.norm() > 1e-9)) {
       // A stationary point of the cubic (possible only at a cusp of the control polygon): the

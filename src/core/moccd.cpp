@@ -87,7 +87,8 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
       !(params.variance_floor > 0) || !(params.contraction >= 0 && params.contraction < 1) ||
       params.max_iterations < 1 || params.min_iterations < 1 || !(params.step_tolerance > 0) ||
       !(params.max_step_mahalanobis > 0) || !(params.smoothing_samples >= 0) ||
-      !(params.min_radius > 0 && params.max_radius > params.min_radius)) {
+      !(params.min_radius > 0 && params.max_radius > params.min_radius) ||
+      !(params.robust_tukey_c >= 0) || !(params.robust_min_scale_px > 0)) {
     error.set("moccd: a parameter is out of its range (see moccd_params.hpp)");
     return Status::kInvalidArgument;
   }
@@ -124,10 +125,18 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
     sigma_[camera][k] = sigma;
     half_window_[camera][k] = h;
     float* profile = profile_[camera][k];
+    // Inside, the limb is only as wide as the model says: pixels beyond its far edge are the
+    // background on the other side and belong to neither side of this edge.
+    const Real inner_reach = params_.inner_reach_of_width > 0
+                                 ? std::max(params_.min_inner_reach_px,
+                                            params_.inner_reach_of_width * s.width_px)
+                                 : std::numeric_limits<Real>::infinity();
     for (int j = -h; j <= h; ++j) {
       const Real offset = j * params_.pixel_step;
       float value;
-      if (!sample_bilinear(image, s.point.x() + offset * s.normal.x(),
+      if (offset < -inner_reach) {
+        value = kOutsideImage;
+      } else if (!sample_bilinear(image, s.point.x() + offset * s.normal.x(),
                            s.point.y() + offset * s.normal.y(), inv_max, &value)) {
         value = kOutsideImage;
       } else if (value >= saturation) {
@@ -209,25 +218,23 @@ void Moccd::local_statistics(int camera) {
 // The data part of the Gauss-Newton system for one camera. Per pixel, the expected grey value is
 // the fuzzy blend m_v = a m_out + (1 - a) m_in of the two sides; its derivative with respect to
 // phi is (m_out - m_in) a'(d) dd/dphi with dd/dphi = -n^T J. Since dd/dphi is the same for every
-// pixel of a normal, the pixels reduce to two scalar sums per sample point and one rank-1 update.
-void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) const {
+// pixel of a normal, the pixels reduce to two scalar sums per sample point (normal_sums_), which
+// assemble_normal_equations turns into one rank-1 update each.
+void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
   const CameraContour& contour = contours_[camera];
   const GaussianTable& table = gaussian_table();
-  terms.hessian.setZero();
-  terms.gradient.setZero();
   terms.cost = 0;
   terms.valid_samples = 0;
   terms.pixels = 0;
   for (int k = 0; k < contour.sample_count; ++k) {
+    NormalSums& sums = normal_sums_[camera][k];
+    sums = NormalSums{false, 0, 0, 0};
     const int h = half_window_[camera][k];
     const SideStats& st = stats_[camera][k];
     if (h == 0 || !st.valid) continue;
-    const ContourSample& s = contour.samples[k];
     const Real inv_sigma = 1.0 / sigma_[camera][k];
     const Real contrast = st.mean_out - st.mean_in;
     const float* profile = profile_[camera][k];
-    Real a_sum = 0;  // sum of (dm_v/dd)^2 / s_v
-    Real b_sum = 0;  // sum of (dm_v/dd) (I_v - m_v) / s_v
     for (int j = -h; j <= h; ++j) {
       const Real v = profile[j + h];
       if (v < 0) continue;
@@ -238,15 +245,57 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) const {
       const Real var = a * st.var_out + (1 - a) * st.var_in;
       const Real inv_var = 1 / var;
       const Real residual = v - mean;
-      a_sum += slope * slope * inv_var;
-      b_sum += slope * residual * inv_var;
+      sums.information += slope * slope * inv_var;
+      sums.pull += slope * residual * inv_var;
       if (with_cost) terms.cost += residual * residual * inv_var + std::log(var);
       ++terms.pixels;
     }
-    const Row9 row = -(s.normal.transpose() * s.jacobian);
-    terms.hessian.noalias() += a_sum * row.transpose() * row;
-    terms.gradient.noalias() -= b_sum * row.transpose();
-    ++terms.valid_samples;
+    sums.used = sums.information > 0;
+    if (sums.used) ++terms.valid_samples;
+  }
+}
+
+// Sums the sample points of every active camera into the data Hessian and gradient. With
+// robust_tukey_c > 0 each point is weighted by Tukey's biweight of the displacement it alone asks
+// for, on the scale of the median displacement over all points: a point whose edge the model
+// cannot reach (the real limb is not a cone; clutter next to the silhouette) keeps pulling by the
+// same few pixels however the fit moves, and would otherwise drag the weakly observed directions
+// (depth, tilt) to compromise with it. This is iteratively reweighted least squares as edge-based
+// trackers use it (RAPiD and its successors).
+void Moccd::assemble_normal_equations(const Rig& rig) {
+  data_hessian_.setZero();
+  data_gradient_.setZero();
+  int n = 0;
+  for (int c = 0; c < camera_count(rig); ++c) {
+    if (!camera_active_[c]) continue;
+    for (int k = 0; k < contours_[c].sample_count; ++k) {
+      const NormalSums& sums = normal_sums_[c][k];
+      if (sums.used) displacement_scratch_[n++] = std::abs(sums.pull / sums.information);
+    }
+  }
+  Real cut = 0;  // 0: every point weighs 1
+  if (params_.robust_tukey_c > 0 && n > 0) {
+    std::nth_element(displacement_scratch_, displacement_scratch_ + n / 2, displacement_scratch_ + n);
+    const Real scale = std::max(params_.robust_min_scale_px, 1.4826 * displacement_scratch_[n / 2]);
+    cut = params_.robust_tukey_c * scale;
+  }
+  for (int c = 0; c < camera_count(rig); ++c) {
+    if (!camera_active_[c]) continue;
+    const CameraContour& contour = contours_[c];
+    for (int k = 0; k < contour.sample_count; ++k) {
+      NormalSums& sums = normal_sums_[c][k];
+      if (!sums.used) continue;
+      sums.weight = 1;
+      if (cut > 0) {
+        const Real u = (sums.pull / sums.information) / cut;
+        sums.weight = std::abs(u) < 1 ? (1 - u * u) * (1 - u * u) : 0;
+      }
+      if (sums.weight == 0) continue;
+      const ContourSample& s = contour.samples[k];
+      const Row9 row = -(s.normal.transpose() * s.jacobian);
+      data_hessian_.noalias() += (sums.weight * sums.information) * row.transpose() * row;
+      data_gradient_.noalias() -= (sums.weight * sums.pull) * row.transpose();
+    }
   }
 }
 
@@ -353,8 +402,6 @@ int Moccd::camera_count(const Rig& rig) { return std::clamp(rig.camera_count, 0,
 // normal equations. Returns the failure that stops the fit, or kNone.
 FitFailure Moccd::evaluate(const Rig& rig, const ImageView images[], const Phi& mean,
                            const PhiCov& cov, bool with_cost) {
-  data_hessian_.setZero();
-  data_gradient_.setZero();
   data_cost_ = 0;
   int total_valid = 0;
   int total_pixels = 0;
@@ -382,10 +429,9 @@ FitFailure Moccd::evaluate(const Rig& rig, const ImageView images[], const Phi& 
     result_.camera_mask = static_cast<std::uint8_t>(result_.camera_mask | (1u << c));
     ++result_.cameras_used;
     total_valid += terms.valid_samples;
-    data_hessian_ += terms.hessian;
-    data_gradient_ += terms.gradient;
     data_cost_ += terms.cost;
   }
+  assemble_normal_equations(rig);
   result_.saturated_pixels = total_saturated;
   if (!any_geometry) return FitFailure::kDegenerateGeometry;
   if (total_pixels > 0 &&
@@ -421,7 +467,8 @@ Real Moccd::frozen_data_cost(const Rig& rig, const Phi& at) const {
     for (int k = 0; k < reference.sample_count; ++k) {
       const int h = half_window_[c][k];
       const SideStats& st = stats_[c][k];
-      if (h == 0 || !st.valid) continue;
+      const NormalSums& sums = normal_sums_[c][k];
+      if (h == 0 || !st.valid || !sums.used) continue;
       const ContourSample& s0 = reference.samples[k];
       const ContourSample& s1 = moved.samples[k];
       const Real inv_sigma = 1.0 / sigma_[c][k];
@@ -436,7 +483,7 @@ Real Moccd::frozen_data_cost(const Rig& rig, const Phi& at) const {
         table.lookup(d * inv_sigma, &a, &density);
         const Real var = a0 * st.var_out + (1 - a0) * st.var_in;
         const Real residual = v - (a * st.mean_out + (1 - a) * st.mean_in);
-        cost += residual * residual / var;
+        cost += sums.weight * residual * residual / var;
       }
     }
   }

@@ -139,6 +139,16 @@ TEST(Contour, ControlPointsOfALimbSeenFromAbove) {
   const Vec2 tip_normal = out.samples[29].normal + out.samples[30].normal;
   CHECK(out.samples[29].point(0) > 410 && out.samples[30].point(0) > 410);
   CHECK(tip_normal.normalized()(0) > 1 - 1e-12);
+  // Width across the limb: 2 r1 500 / 1 m = 50 px at both elbow ends; never wider than the
+  // widest section, 2 * 1.1 r4 * 500 = 44 px on the hand; below the finger section's 26 px next
+  // to the tip, and mirrored on the two sides.
+  DOUBLES_EQUAL(50, out.samples[0].width_px, 1e-9);
+  DOUBLES_EQUAL(50, out.samples[59].width_px, 1e-9);
+  for (int k = 0; k < 60; ++k) {
+    CHECK(out.samples[k].width_px >= 0 && out.samples[k].width_px <= 50 + 1e-9);
+    DOUBLES_EQUAL(out.samples[k].width_px, out.samples[59 - k].width_px, 0.5);
+  }
+  CHECK(out.samples[29].width_px < 26 && out.samples[30].width_px < 26);
 }
 
 // Normals of the samples of 50 random poses seen by the three cameras, against the silhouette
