@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# End-to-end test of moccd-converge (CTest): on the tiny sequence of make_tiny_sequence.py, the
+# table has one row per offset with every fit counted, and a bad command line fails with status 2.
+set -uo pipefail
+converge_exe="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+work="$(mktemp -d /tmp/moccd-converge-test.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+python3 "$here/make_tiny_sequence.py" "$work/seq" || { echo "FAIL: cannot write the sequence"; exit 1; }
+"$converge_exe" --offsets-cm 0,2 --trials 3 --every 2 "$work/seq" > "$work/out.txt" 2> "$work/err.txt"
+rc=$?
+[ "$rc" -eq 0 ] || { fail "run exited with $rc"; cat "$work/out.txt" "$work/err.txt"; }
+# Frames 0, 2 and 4 have ground truth (frame 3 has none): 3 fits at offset 0, 9 at 2 cm.
+grep -Eq '^ 0\.0/0\.0 +3 ' "$work/out.txt" || { fail "offset 0 row with 3 fits"; cat "$work/out.txt"; }
+grep -Eq '^ 2\.0/4\.0 +9 ' "$work/out.txt" || { fail "offset 2 row with 9 fits"; cat "$work/out.txt"; }
+"$converge_exe" --trials 0 "$work/seq" > /dev/null 2>&1
+[ $? -eq 2 ] || fail "--trials 0 must fail with status 2"
+"$converge_exe" "$work/nothing" > /dev/null 2> "$work/err2.txt"
+[ $? -eq 1 ] && grep -q "nothing" "$work/err2.txt" || fail "a missing sequence must fail naming it"
+[ "$failures" -eq 0 ] && echo "moccd-converge end to end: passed"
+exit $((failures > 0))
