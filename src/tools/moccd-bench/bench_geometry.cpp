@@ -1,7 +1,8 @@
 // Benchmarks of the geometry chain: LimbContour::compute (13 outline points, projection with
 // distortion, Akima curve, K samples with normals and 2x9 Jacobians) for a three-camera rig, and
 // its parts. The rig and poses resemble the sensor head: three cameras about 1.5 m from the limb,
-// with the distortion of a real calibration (OpenCV's left_intrinsics.yml).
+// with the distortion of a real calibration (OpenCV's left_intrinsics.yml). These use their own
+// scene (64 random poses, fixed seed), not the rendered sequence, so every contour is complete.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -116,5 +117,3 @@ void BM_LimbPointsWithJacobians(benchmark::State& state) {
 BENCHMARK(BM_LimbPointsWithJacobians);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -1,0 +1,511 @@
+#!/usr/bin/env python3
+"""Writes docs/performance.md from the raw results scripts/bench.sh leaves in build/bench.
+
+Only figures found in those files appear in the report; anything missing is said to be missing.
+Spreads are over the repetitions of a benchmark: median, and min to max in brackets.
+"""
+import argparse
+import json
+import os
+import re
+import statistics
+
+UNIT = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+
+
+def read_keys(path):
+    values = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            for line in f:
+                if "=" in line:
+                    key, value = line.rstrip("\n").split("=", 1)
+                    values[key] = value
+    return values
+
+
+class Bench:
+    def __init__(self, path):
+        with open(path) as f:
+            data = json.load(f)
+        self.context = data["context"]
+        self.runs = {}
+        for b in data["benchmarks"]:
+            if b.get("run_type") == "iteration" and not b.get("error_occurred"):
+                self.runs.setdefault(b["run_name"], []).append(b)
+        for entries in self.runs.values():
+            entries.sort(key=lambda e: e.get("repetition_index", 0))
+
+    def has(self, name):
+        return name in self.runs
+
+    def seconds(self, name, clock, counter=None):
+        """Per repetition: time of one benchmark iteration, divided by a counter if given."""
+        out = []
+        for e in self.runs.get(name, []):
+            t = e[clock + "_time"] * UNIT[e["time_unit"]]
+            out.append(t / e[counter] if counter else t)
+        return out
+
+    def counter(self, name, key):
+        entries = self.runs.get(name, [])
+        return entries[0][key] if entries and key in entries[0] else None
+
+
+def spread(values):
+    if not values:
+        return None
+    return statistics.median(values), min(values), max(values)
+
+
+def fmt_time(s):
+    if s is None:
+        return "n/a"
+    a = abs(s)
+    if a >= 1:
+        return f"{s:.3g} s"
+    if a >= 1e-3:
+        return f"{s * 1e3:.3g} ms"
+    if a >= 1e-6:
+        return f"{s * 1e6:.3g} us"
+    return f"{s * 1e9:.3g} ns"
+
+
+def fmt_spread(values, f=fmt_time):
+    s = spread(values)
+    if s is None:
+        return "not measured"
+    return f"{f(s[0])} [{f(s[1])} to {f(s[2])}]"
+
+
+def fmt_ns(x):
+    return f"{x * 1e9:.1f} ns"
+
+
+def linear_fit(xs, ys):
+    """Least squares y = a + b x; returns a, b, R^2 and the largest residual relative to y."""
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    b = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx
+    a = my - b * mx
+    ss_res = sum((y - a - b * x) ** 2 for x, y in zip(xs, ys))
+    ss_tot = sum((y - my) ** 2 for y in ys)
+    worst = max(abs(y - a - b * x) / y for x, y in zip(xs, ys))
+    return a, b, 1 - ss_res / ss_tot if ss_tot > 0 else 1.0, worst
+
+
+def callgrind_total(path):
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        for line in f:
+            m = re.match(r"^(summary|totals):\s+(\d+)", line)
+            if m:
+                return int(m.group(2))
+    return None
+
+
+def callgrind_functions(path, count):
+    rows = []
+    if not os.path.exists(path):
+        return rows
+    pattern = re.compile(r"^\s*([\d,]+) \(\s*([\d.]+)%\)\s+(.*)$")
+    with open(path) as f:
+        for line in f:
+            m = pattern.match(line)
+            if not m or "PROGRAM TOTALS" in line:
+                continue
+            name = re.sub(r"^\S*?:", "", m.group(3), count=1) if m.group(3).startswith("???:") else m.group(3)
+            name = re.sub(r"\s+\[[^\]]*\]$", "", name)
+            rows.append((int(m.group(1).replace(",", "")), float(m.group(2)), name))
+    return rows[:count]
+
+
+def short_name(name, width=90):
+    return name if len(name) <= width else name[: width - 3] + "..."
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dir", required=True)
+    ap.add_argument("--compile-commands", required=True)
+    ap.add_argument("--out", required=True)
+    args = ap.parse_args()
+    d = args.dir
+    meta = read_keys(os.path.join(d, "meta.txt"))
+    bench = Bench(os.path.join(d, "bench.json"))
+    ctx = bench.context
+    long_run = read_keys(os.path.join(d, "long_run.txt"))
+    aarch64 = read_keys(os.path.join(d, "aarch64.txt"))
+    heap = []
+    heap_path = os.path.join(d, "heap_tests.txt")
+    if os.path.exists(heap_path):
+        heap = [line.strip() for line in open(heap_path) if line.strip()]
+
+    flags = "unknown"
+    if os.path.exists(args.compile_commands):
+        for entry in json.load(open(args.compile_commands)):
+            if entry["file"].endswith("src/core/moccd.cpp"):
+                words = entry["command"].split()
+                flags = " ".join(w for w in words[1:] if w.startswith(("-O", "-D", "-f", "-m", "-std", "-g")))
+                break
+
+    L = []
+    w = L.append
+    w("# Performance: measured cost of the tracker")
+    w("")
+    w("Generated by `scripts/bench.sh` (the figures come from that script only; rerun it to refresh")
+    w("them). Raw results: `build/bench/` (`bench.json` of Google Benchmark, `long_run.csv`, callgrind")
+    w("outputs). Issue 10 defines the targets.")
+    w("")
+    w("## Machine and build")
+    w("")
+    w(f"- Run: {meta.get('started', '?')} to {meta.get('finished', '?')}, commit {meta.get('commit', '?')}.")
+    w(f"- CPU: {meta.get('cpu_model', '?')}, {meta.get('cpus', '?')} logical CPUs "
+      f"({meta.get('threads_per_core', '?')} thread per core), {ctx.get('mhz_per_cpu', '?')} MHz as reported.")
+    w(f"- Load average (1, 5, 15 min): {meta.get('load_start', '?')} at the start, {meta.get('load_end', '?')} "
+      "at the end. The cores are shared with other users' builds and runs, so the wall time includes time other "
+      "processes held the core; the CPU time (of the benchmark's thread) is the cost of the code and is the "
+      "figure compared with the targets, except where wall time is the point (the long run's jitter, the "
+      "parallel speedup). This is a virtual machine: time the hypervisor gives to other guests can still "
+      "count as CPU time, so even the CPU times move with the load; the instruction counts do not.")
+    w(f"- Compiler: {meta.get('compiler', '?')}; flags of the core (host preset, Release): `{flags}`.")
+    w(f"- Google Benchmark {meta.get('benchmark_library', '?')} (Debian's package, itself built as "
+      f"'{ctx.get('library_build_type', '?')}'; that concerns the harness, not the code measured), "
+      f"{meta.get('repetitions', '?')} repetitions of every benchmark, each at least 0.5 s or a fixed count.")
+    w(f"- Input: the rendered sequence `{meta.get('sequence', '?')}` of the short suite (`moccd-render --suite short "
+      f"--sequence {meta.get('sequence', '?')}`, fixed seed, 3 VGA cameras), {ctx.get('bench_frames', '?')} frame "
+      "sets read once through the file HAL into memory. The MOCCD benchmarks fit the "
+      f"{ctx.get('bench_fit_inputs', '?')} starts (frame, instance) that the default three-filter tracker gives "
+      "its instances on frames 1 to the end, with its constant prior covariance, where the default fit is usable. "
+      "The geometry benchmarks use their own scene (64 random poses, fixed seed, real lens distortion).")
+    w("")
+
+    # --- Targets ---
+    frame3_cpu = bench.seconds("BM_TrackerFrame/3", "cpu", "frames")
+    frame3_wall = bench.seconds("BM_TrackerFrame/3", "real", "frames")
+    it1 = bench.runs.get("BM_MoccdFitIterations/1", [])
+    it2 = bench.runs.get("BM_MoccdFitIterations/2", [])
+    marginal = []
+    if it1 and it2:
+        dp = it2[0]["pixels"] - it1[0]["pixels"]
+        for a, b in zip(it1, it2):
+            dt = (b["cpu_time"] * UNIT[b["time_unit"]] - a["cpu_time"] * UNIT[a["time_unit"]])
+            marginal.append(dt / dp)
+    whole_fit_px = bench.seconds("BM_MoccdFit", "cpu", "pixels")
+    par = {}
+    for filters in (2, 3):
+        one = bench.seconds(f"BM_TrackerParallel/{filters}/1/real_time", "real")
+        two = bench.seconds(f"BM_TrackerParallel/{filters}/2/real_time", "real")
+        if one and two:
+            par[filters] = [a / b for a, b in zip(one, two)]
+
+    w("## The targets of issue 10")
+    w("")
+    w("One core of this host, three VGA cameras, the three-filter variant {ca, cv, cp}, the tracker's current "
+      "default settings (`TrackerConfig`, `MoccdParams`).")
+    w("")
+    w("| target | measured | met |")
+    w("|---|---|---|")
+    med = spread(frame3_cpu)
+    if med:
+        w(f"| median frame time <= 5 ms (aim 2 ms) | {fmt_spread(frame3_cpu)} CPU a frame (wall {fmt_spread(frame3_wall)}) "
+          f"| {'yes' if med[0] <= 5e-3 else f'no, {med[0] / 5e-3:.1f} times the target'} |")
+    if marginal:
+        m = spread(marginal)
+        w(f"| <= 10 ns per pixel per iteration inside the MOCCD | {fmt_spread(marginal, fmt_ns)} for one more "
+          f"iteration (fit of 2 minus fit of 1 iteration, over the pixels it samples); the whole default fit, "
+          f"everything included: {fmt_spread(whole_fit_px, fmt_ns)} a sampled pixel of an evaluation "
+          f"| {'yes' if m[0] <= 10e-9 else f'no, {m[0] / 10e-9:.1f} times the target'} |")
+    if long_run:
+        over = int(long_run.get("wall_frames_over_3x_median", "-1"))
+        w(f"| no frame over 3 times the median in a long run | {long_run.get('frames')} frames: "
+          f"{over} over 3x the median (wall {long_run.get('wall_median_ms')} ms, max {long_run.get('wall_max_ms')} ms; "
+          f"CPU median {long_run.get('cpu_median_ms')} ms, max {long_run.get('cpu_max_ms')} ms, "
+          f"{long_run.get('cpu_frames_over_3x_median')} over 3x) | {'yes' if over == 0 else 'no'} |")
+    if heap:
+        all_pass = all(h.endswith("passed") for h in heap)
+        w(f"| zero heap allocations per frame | proven by the no-heap tests, run by this script at this commit: "
+          f"{'; '.join(heap)} (and, not run here, DaemonPipeline.EveryFrameInOrderAndNoHeapInTheSteadyState, "
+          f"Contour.ComputeDoesNotAllocateForThreeCameras) | {'yes' if all_pass else 'no'} |")
+    for filters in (3, 2):
+        if filters in par:
+            ideal = 1.5 if filters == 3 else 2.0
+            s = spread(par[filters])
+            w(f"| near-linear speedup of the instances on 2 cores ({filters} instances) | "
+              f"{fmt_spread(par[filters], lambda x: f'{x:.2f}x')} (wall time, 2 threads against 1; "
+              f"{filters} equal jobs on 2 threads can reach at most {ideal:.1f}x) | "
+              f"{'yes' if s[0] >= 0.85 * ideal else 'no'} (see the note on load below) |")
+    w(f"| working memory reported, frame pool separate | see [Working memory](#working-memory) | yes |")
+    w("| float against double, speed and accuracy | not measured: `Real` is double throughout the core, which "
+      "this work did not change | no |")
+    w("| the accuracy/speed curve of K, window, iterations | the time curves are below; accuracy only as the "
+      "share of frames in state tracking on this one sequence, not the evaluation's error figures | partly |")
+    w("")
+    w("Note on the parallel figure: the two cores are shared; with other processes runnable (see the load "
+      "average), the second thread often waits for a core, so the speedup measured here is a lower bound.")
+    w("")
+
+    # --- Tables of every benchmark ---
+    w("## Every benchmark")
+    w("")
+    w("Times per unit of work, CPU and wall, median [min to max] over the repetitions.")
+    w("")
+    w("| benchmark | unit | CPU | wall | counters |")
+    w("|---|---|---|---|---|")
+
+    def row(name, unit, counter=None, extra=""):
+        if not bench.has(name):
+            w(f"| {name} | {unit} | not run | | |")
+            return
+        w(f"| {name} | {unit} | {fmt_spread(bench.seconds(name, 'cpu', counter))} | "
+          f"{fmt_spread(bench.seconds(name, 'real', counter))} | {extra} |")
+
+    for k in (32, 64, 96):
+        row(f"BM_ContourThreeCameras/{k}", f"contour + Jacobians, 3 cameras, K = {k}")
+    row("BM_ProjectWithJacobian", "one projection with its 2x3 Jacobian")
+    row("BM_LimbPointsWithJacobians", "limb points with their Jacobians")
+    if bench.has("BM_MoccdFit"):
+        fits = bench.counter("BM_MoccdFit", "fits")
+        iters = bench.counter("BM_MoccdFit", "iterations") / fits
+        px = bench.counter("BM_MoccdFit", "pixels") / fits
+        row("BM_MoccdFit", "one MOCCD fit, default settings", "fits",
+            f"{iters:.1f} iterations a fit, {px:.0f} pixels sampled a fit")
+    for n in (1, 2, 4):
+        name = f"BM_MoccdFitIterations/{n}"
+        if bench.has(name):
+            fits = bench.counter(name, "fits")
+            row(name, f"fit with exactly {n} iteration(s)", "fits",
+                f"{bench.counter(name, 'pixels') / fits:.0f} pixels a fit")
+    for filters, bank in ((1, "{cv}"), (2, "{ca, cv}"), (3, "{ca, cv, cp}")):
+        name = f"BM_TrackerFrame/{filters}"
+        if bench.has(name):
+            row(name, f"tracker frame, {filters} filter(s) {bank}", "frames",
+                f"{bench.counter(name, 'iterations_per_fit'):.1f} iterations a fit, "
+                f"{100 * bench.counter(name, 'tracking_share'):.0f} % of frames tracking")
+    row("BM_ParticleFilterFrame/iterations:6", "reference pf frame (10000 particles, 1 thread)")
+    row("BM_ActiveContourFrame/iterations:20", "reference ac frame ({ca, cv, cp})")
+    row("BM_FileHalReadFrameSet", "file HAL: acquire + release one set of 3 PGM images")
+    w("")
+
+    # --- Cost against work ---
+    w("## Cost against work")
+    w("")
+    w("MOCCD fits with exactly 4 iterations (5 evaluations) and, except in the window series, a fixed window "
+      "of h = 10 (21 pixels a normal), so the work of a fit is known exactly: pixels sampled = the sum over "
+      "the evaluations of 2 h + 1 for every valid sample point. The pixels are counted outside the MOCCD by "
+      "replaying its iterates (`src/tools/moccd-bench/fit_work.cpp`). Each series is fitted with "
+      "time = a + b pixels; b is the time per pixel of an evaluation, a the fixed cost of a fit.")
+    w("")
+    series = [
+        ("sample points K per camera", "BM_MoccdScaleSamples", (24, 48, 72, 96), "samples_per_camera"),
+        ("window (pixels per normal)", "BM_MoccdScaleWindow", (5, 10, 20, 40), "pixels_per_normal"),
+        ("cameras", "BM_MoccdScaleCameras", (1, 2, 3), "cameras"),
+    ]
+    for title, family, args_, key in series:
+        xs, ys = [], []
+        w(f"### {title}")
+        w("")
+        w(f"| {key} | pixels a fit | CPU a fit | ns a pixel |")
+        w("|---|---|---|---|")
+        for a in args_:
+            name = f"{family}/{a}"
+            if not bench.has(name):
+                continue
+            fits = bench.counter(name, "fits")
+            px = bench.counter(name, "pixels") / fits
+            t = bench.seconds(name, "cpu", "fits")
+            xs.append(px)
+            ys.append(statistics.median(t))
+            w(f"| {bench.counter(name, key):g} | {px:.0f} | {fmt_spread(t)} | "
+              f"{statistics.median(t) / px * 1e9:.1f} |")
+        w("")
+        if len(xs) >= 3:
+            a, b, r2, worst = linear_fit(xs, ys)
+            w(f"Linear fit: {fmt_time(a)} + {b * 1e9:.2f} ns x pixels, R^2 = {r2:.4f}, largest residual "
+              f"{100 * worst:.1f} % of the time. {'Linear.' if r2 > 0.99 else 'Not linear within 1 % of variance.'}")
+            w("")
+
+    w("### Tracker frames (three filters, default settings otherwise)")
+    w("")
+    w("Here the work is not fixed: the number of iterations follows the fit (20 is the cap), and with a "
+      "fixed window the fits behave differently. The share of frames in state tracking is a crude "
+      "indicator of accuracy on this one sequence.")
+    w("")
+    w("| setting | CPU a frame | wall a frame | iterations a fit | frames tracking |")
+    w("|---|---|---|---|---|")
+    for label, family, args_ in (("K = {}", "BM_TrackerFrameSamples", (24, 48, 72, 96)),
+                                 ("fixed window h = {}", "BM_TrackerFrameWindow", (5, 10, 20, 40)),
+                                 ("{} camera(s)", "BM_TrackerFrameCameras", (1, 2, 3))):
+        for a in args_:
+            name = f"{family}/{a}"
+            if bench.has(name):
+                w(f"| {label.format(a)} | {fmt_spread(bench.seconds(name, 'cpu', 'frames'))} | "
+                  f"{fmt_spread(bench.seconds(name, 'real', 'frames'))} | "
+                  f"{bench.counter(name, 'iterations_per_fit'):.1f} | "
+                  f"{100 * bench.counter(name, 'tracking_share'):.0f} % |")
+    w("")
+
+    # --- Parallel ---
+    w("### The instances on two threads")
+    w("")
+    w("`Tracker::predict()`, then `measure(i)` for every instance on two threads (the caller and one worker "
+      "created before the timed loop, taking instances from a shared counter; no heap per frame), then "
+      "`conclude()`. Wall time per frame:")
+    w("")
+    w("| instances | 1 thread | 2 threads | speedup |")
+    w("|---|---|---|---|")
+    for filters in (3, 2):
+        one = bench.seconds(f"BM_TrackerParallel/{filters}/1/real_time", "real", "frames")
+        two = bench.seconds(f"BM_TrackerParallel/{filters}/2/real_time", "real", "frames")
+        if one and two:
+            w(f"| {filters} | {fmt_spread(one)} | {fmt_spread(two)} | "
+              f"{fmt_spread(par[filters], lambda x: f'{x:.2f}x')} |")
+    w("")
+
+    # --- Long run ---
+    w("## Long run")
+    w("")
+    if long_run:
+        w(f"`moccd-bench-frames`: {long_run.get('frames')} frames of the three-filter tracker, the sequence "
+          "replayed in a loop through the file HAL (the limb jumps back at every wrap, so the loss and "
+          "re-initialisation path is part of the run); only `Tracker::step` timed.")
+        w("")
+        w("| clock | median | p10 | p90 | p99 | max | frames over 3x median | worst frame |")
+        w("|---|---|---|---|---|---|---|---|")
+        for clock in ("wall", "cpu"):
+            g = lambda k: long_run.get(f"{clock}_{k}", "?")
+            w(f"| {clock} | {g('median_ms')} ms | {g('p10_ms')} ms | {g('p90_ms')} ms | {g('p99_ms')} ms | "
+              f"{g('max_ms')} ms | {g('frames_over_3x_median')} | frame {g('worst_frame_index')}, "
+              f"{g('worst_frame_iterations')} iterations, {g('worst_frame_state')} |")
+        w("")
+        w(f"MOCCD iterations a frame (all instances): {long_run.get('iterations_per_frame')}; share of frames "
+          f"tracking: {long_run.get('tracking_share')}.")
+    else:
+        w("Not run.")
+    w("")
+
+    # --- Instruction counts ---
+    w("## Instruction counts (callgrind)")
+    w("")
+    frames_cg = int(meta.get("callgrind_frames", "0") or 0)
+    w(f"`valgrind --tool=callgrind --toggle-collect='moccd::Tracker::step*'` on `moccd-bench-frames`, "
+      f"all {frames_cg} frames of the sequence once from the coarse initial pose: instructions executed "
+      "inside `Tracker::step` only (repeatable, unlike seconds).")
+    w("")
+    w("| filters | instructions a frame | MOCCD iterations a frame | instructions an iteration |")
+    w("|---|---|---|---|")
+    ir = {}
+    for filters in (1, 2, 3):
+        total = callgrind_total(os.path.join(d, f"callgrind.{filters}.out"))
+        info = read_keys(os.path.join(d, f"callgrind.{filters}.txt"))
+        if total is None or not frames_cg:
+            w(f"| {filters} | not measured | | |")
+            continue
+        ir[filters] = total / frames_cg
+        its = float(info.get("iterations_per_frame", "0") or 0)
+        w(f"| {filters} | {ir[filters] / 1e6:.1f} million | {its:.1f} | "
+          f"{(ir[filters] / its / 1e6) if its else float('nan'):.2f} million |")
+    w("")
+    top = callgrind_functions(os.path.join(d, "callgrind.3.annotate.txt"), 8)
+    if top:
+        w("Where the instructions go (three filters, self cost):")
+        w("")
+        w("| share | function |")
+        w("|---|---|")
+        for count, share, name in top:
+            w(f"| {share:.1f} % | `{short_name(name)}` |")
+        w("")
+    host_info = read_keys(os.path.join(d, "callgrind.3.txt"))
+    w(f"aarch64: {meta.get('aarch64_status', 'not attempted')}. qemu-aarch64 runs the cross-built "
+      "`moccd-bench-frames` but has no callgrind, and Debian's qemu-user ships no instruction-counting "
+      "plugin, so there are no aarch64 instruction counts here; run the same binary on the board (or "
+      "`perf stat -e instructions` there) for them.")
+    if aarch64:
+        same = (aarch64.get("iterations_per_frame") == host_info.get("iterations_per_frame") and
+                aarch64.get("tracking_share") == host_info.get("tracking_share"))
+        w(f"Under qemu the aarch64 build tracked the same {frames_cg} frames with "
+          f"{aarch64.get('iterations_per_frame')} iterations a frame and a tracking share of "
+          f"{aarch64.get('tracking_share')} (host: {host_info.get('iterations_per_frame')} and "
+          f"{host_info.get('tracking_share')}): {'the same work' if same else 'different work: the builds diverge numerically'}.")
+    w("")
+
+    # --- Memory ---
+    w("## Working memory")
+    w("")
+    st = int(ctx.get("sizeof_tracker", "0"))
+    sm = int(ctx.get("sizeof_moccd", "0"))
+    w("| what | bytes | note |")
+    w("|---|---|---|")
+    w(f"| `sizeof(Tracker)` | {st} ({st / 1024:.0f} KiB) | everything the tracker holds, inline: "
+      f"3 MOCCD instances, 3 filters, the rig, the configuration |")
+    w(f"| of which `sizeof(Moccd)` x 3 | {3 * sm} ({3 * sm / 1024:.0f} KiB) | per instance {sm} bytes "
+      "(grey-value profiles, contours with 2x9 Jacobians and statistics of every camera, sized by "
+      "`capacity.hpp`) |")
+    w(f"| `sizeof(GaussianTable)` | {ctx.get('sizeof_gaussian_table', '?')} | one static table shared by "
+      "all instances, built before main() |")
+    fp = int(ctx.get("frame_pool_bytes_this_sequence", "0"))
+    fc = int(ctx.get("frame_pool_capacity_bytes", "0"))
+    w(f"| file HAL frame pool, this sequence | {fp} ({fp / 2 ** 20:.1f} MiB) | kFramePoolSlots slots of "
+      "every camera's image at this sequence's resolution, 2 bytes a sample, allocated in start() |")
+    w(f"| frame pool at the capacity | {fc} ({fc / 2 ** 20:.0f} MiB) | kFramePoolSlots x kMaxCameras x "
+      "kMaxImagePixels x 2 bytes (`capacity.hpp`) |")
+    w(f"| `sizeof(hal::FileCapture)` | {ctx.get('sizeof_file_capture', '?')} | the HAL object without its "
+      "pool and its timestamp table |")
+    w("")
+
+    # --- Board budget ---
+    w("## Budget on a Cortex-A72 board (an estimate)")
+    w("")
+    if 3 in ir and med:
+        ipns = ir[3] / med[0] / 1e9
+        lo_t = ir[3] * 1.0 / (1.5 * 1.5e9)
+        hi_t = ir[3] * 1.3 / (0.8 * 1.5e9)
+        w(f"Measured here: {ir[3] / 1e6:.0f} million x86-64 instructions a frame (three filters) in "
+          f"{fmt_time(med[0])} of CPU, {ipns:.1f} instructions a nanosecond (several a cycle at a clock above "
+          "the nominal one), so scaling seconds by the ratio of the clocks would flatter the board. The estimate therefore starts from the instruction count and assumes:")
+        w("")
+        w("- the aarch64 build executes 1.0 to 1.3 times as many instructions as x86-64 (not measured: see "
+          "above);")
+        w("- a Cortex-A72 sustains 0.8 to 1.5 instructions a cycle on this scalar double-precision code "
+          "(an assumption for its 3-wide out-of-order core, not a measurement);")
+        w("- 1.5 GHz (Raspberry Pi 4 class).")
+        w("")
+        w(f"That gives {fmt_time(lo_t)} to {fmt_time(hi_t)} a frame on one core: "
+          f"{1 / hi_t:.0f} to {1 / lo_t:.0f} frames a second. A 30 frames-per-second head leaves 33 ms a "
+          f"frame, so one core {'keeps up' if hi_t < 33e-3 else ('keeps up only at the optimistic end' if lo_t < 33e-3 else 'does not keep up')}"
+          " at the current settings. With the three instances on three of the board's four cores the MOCCD "
+          "part divides by up to three (the instances are independent; their fits are most of the "
+          f"instructions, see the profile): about {fmt_time(lo_t / 3)} to {fmt_time(hi_t / 3)} a frame, "
+          "if the board's cores scale as they should (not measured here: this host has two shared cores).")
+        w("")
+        w("These are estimates to plan with, not measurements: `moccd-bench-frames` on the board gives the "
+          "real figures.")
+    else:
+        w("Not computed: the instruction count or the frame time is missing.")
+    w("")
+    w("## What costs the time")
+    w("")
+    if top and bench.has("BM_MoccdFit"):
+        pixel_loops = sum(share for _, share, name in top
+                          if re.search(r"sample_normals|local_statistics|accumulate|confirmation", name))
+        geometry = sum(share for _, share, name in top if re.search(r"Akima|Contour|Dual|limb|project", name))
+        fits = bench.counter("BM_MoccdFit", "fits")
+        iters = bench.counter("BM_MoccdFit", "iterations") / fits
+        w(f"The pixel loops of the MOCCD (sampling the normals, the local statistics, the normal equations, "
+          f"the confirmation) take {pixel_loops:.0f} % of the instructions of a frame; the contour with its "
+          f"dual-number Jacobians {geometry:.0f} % (of the functions listed above). A default fit runs "
+          f"{iters:.1f} iterations here (cap: max_iterations = {ctx.get('moccd_max_iterations', '?')}), and "
+          "each iteration evaluates every camera's windows anew, so the frame time is the iteration count "
+          "times the instances times the pixels of an evaluation: fewer iterations (a fit that converges), "
+          "fewer or cheaper pixels (window, K) or the instances in parallel are the levers.")
+    else:
+        w("Not computed: the profile or the fit benchmark is missing.")
+    w("")
+    with open(args.out, "w") as f:
+        f.write("\n".join(L))
+
+
+if __name__ == "__main__":
+    main()

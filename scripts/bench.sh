@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# The benchmark suite of issue 10: builds what it needs (host preset, and the aarch64 cross build
+# of the frame loop when its files are there), renders one benchmark sequence with its fixed seed,
+# runs every benchmark and writes docs/performance.md. Every figure in that file comes from here.
+#
+# Usage: scripts/bench.sh [--sequence NAME] [--repetitions N] [--long-frames N] [--no-aarch64]
+#   --sequence NAME   sequence of the short suite to benchmark on (default s13_pointing_pointing)
+#   --repetitions N   repetitions of every Google Benchmark (default 5)
+#   --long-frames N   frames of the long run, the replay looped (default 900)
+#   --no-aarch64      skip the cross build and its run under qemu
+# Run it on a machine as quiet as you can get: the report records the load average at start and
+# end. Timed runs are not niced.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+sequence=s13_pointing_pointing
+repetitions=5
+long_frames=900
+aarch64=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --sequence) sequence=$2; shift 2 ;;
+    --repetitions) repetitions=$2; shift 2 ;;
+    --long-frames) long_frames=$2; shift 2 ;;
+    --no-aarch64) aarch64=0; shift ;;
+    *) echo "usage: scripts/bench.sh [--sequence NAME] [--repetitions N] [--long-frames N] [--no-aarch64]" >&2
+       exit 2 ;;
+  esac
+done
+
+for tool in cmake python3 valgrind callgrind_annotate lscpu; do
+  command -v "$tool" > /dev/null || { echo "bench: $tool is missing (scripts/setup.sh, apt: valgrind)" >&2; exit 1; }
+done
+
+out=build/bench
+mkdir -p "$out"
+meta=$out/meta.txt
+{
+  echo "started=$(date -u +%Y-%m-%dT%H:%M:%SZ)"
+  echo "load_start=$(cut -d' ' -f1-3 /proc/loadavg)"
+  echo "commit=$(git rev-parse --short HEAD 2> /dev/null || echo unknown)$(git diff --quiet HEAD 2> /dev/null || echo ' (with local changes)')"
+  echo "sequence=$sequence"
+  echo "repetitions=$repetitions"
+  echo "long_frames=$long_frames"
+} > "$meta"
+
+jobs=$(( $(nproc) < 2 ? $(nproc) : 2 ))
+echo "bench: building the host preset's benchmark tools and no-heap tests"
+cmake --preset host > "$out/configure-host.log"
+cmake --build --preset host -j "$jobs" --target moccd-bench moccd-bench-frames moccd-render \
+  moccd_test_tracker moccd_test_moccd moccd_test_file_hal > "$out/build-host.log"
+bin=build/host/src/tools
+
+frames=$out/$sequence
+if [ ! -f "$frames/COMPLETE" ]; then
+  echo "bench: rendering $sequence of the short suite into $frames (fixed seed)"
+  rm -rf "$frames"
+  "$bin/moccd-render/moccd-render" --out "$frames" --suite short --sequence "$sequence" \
+    --no-contact-sheet > "$out/render.log" 2>&1
+fi
+
+# The no-heap tests the report cites, run at this commit.
+heap_tests=(
+  "moccd_test_tracker TrackerLoop ZeroHeapOverManyFrames"
+  "moccd_test_moccd MoccdFit ZeroHeapPerFit"
+  "moccd_test_file_hal FileCapture NoHeapAfterStartOverAWholeReplayWithErrorsAndFaults"
+)
+: > "$out/heap_tests.txt"
+for entry in "${heap_tests[@]}"; do
+  read -r binary group name <<< "$entry"
+  exe=$(find build/host/tests -name "$binary" -type f -perm -u+x | head -n 1)
+  if [ -n "$exe" ] && "$exe" -sg "$group" -sn "$name" > "$out/heap_test.log" 2>&1 &&
+     grep -q "OK (" "$out/heap_test.log"; then
+    echo "$group.$name passed" >> "$out/heap_tests.txt"
+  else
+    echo "$group.$name FAILED" >> "$out/heap_tests.txt"
+  fi
+done
+
+echo "bench: Google Benchmark suite, $repetitions repetitions (a few minutes)"
+"$bin/moccd-bench/moccd-bench" --sequence="$frames" --benchmark_repetitions="$repetitions" \
+  --benchmark_min_time=0.5 --benchmark_out="$out/bench.json" --benchmark_out_format=json \
+  > "$out/bench.txt" 2> "$out/bench.err"
+
+echo "bench: long run, $long_frames frames"
+"$bin/moccd-bench-frames/moccd-bench-frames" --sequence "$frames" --frames "$long_frames" --filters 3 \
+  --csv "$out/long_run.csv" > "$out/long_run.txt"
+
+echo "bench: instruction counts per frame (callgrind)"
+# The whole sequence once from the coarse initial pose, as in one pass of BM_TrackerFrame.
+callgrind_frames=$(find "$frames/cam0" -name '*.pgm' | wc -l)
+for filters in 1 2 3; do
+  valgrind --tool=callgrind --toggle-collect='moccd::Tracker::step*' \
+    --callgrind-out-file="$out/callgrind.$filters.out" \
+    "$bin/moccd-bench-frames/moccd-bench-frames" --sequence "$frames" --frames "$callgrind_frames" \
+    --filters "$filters" > "$out/callgrind.$filters.txt" 2> "$out/callgrind.$filters.log"
+done
+callgrind_annotate --inclusive=no "$out/callgrind.3.out" > "$out/callgrind.3.annotate.txt" 2> /dev/null
+echo "callgrind_frames=$callgrind_frames" >> "$meta"
+
+# The board's build: the same frame loop, cross-compiled, run under qemu. qemu says nothing about
+# the board's speed and has no callgrind, so this only checks that the aarch64 build tracks the
+# same frames the same way (iterations and states).
+aarch64_status="skipped (--no-aarch64)"
+if [ "$aarch64" = 1 ]; then
+  if [ -d build/deps/aarch64 ] && command -v aarch64-linux-gnu-g++ > /dev/null &&
+     command -v qemu-aarch64 > /dev/null; then
+    echo "bench: aarch64 cross build of the frame loop, run under qemu"
+    if cmake --preset aarch64 > "$out/configure-aarch64.log" 2>&1 &&
+       cmake --build --preset aarch64 -j "$jobs" --target moccd-bench-frames > "$out/build-aarch64.log" 2>&1 &&
+       qemu-aarch64 -L /usr/aarch64-linux-gnu build/aarch64/src/tools/moccd-bench-frames/moccd-bench-frames \
+         --sequence "$frames" --frames "$callgrind_frames" --filters 3 > "$out/aarch64.txt" 2>&1; then
+      aarch64_status="ran"
+      echo "aarch64_compiler=$(aarch64-linux-gnu-g++ --version | head -n 1)" >> "$meta"
+    else
+      aarch64_status="failed (see $out/*aarch64.log)"
+    fi
+  else
+    aarch64_status="skipped (no build/deps/aarch64, aarch64-linux-gnu-g++ or qemu-aarch64: run scripts/setup.sh)"
+  fi
+fi
+
+{
+  echo "aarch64_status=$aarch64_status"
+  echo "cpu_model=$(lscpu | sed -n 's/^Model name: *//p' | head -n 1)"
+  echo "cpus=$(nproc)"
+  echo "threads_per_core=$(lscpu | sed -n 's/^Thread(s) per core: *//p' | head -n 1)"
+  echo "compiler=$(c++ --version | head -n 1)"
+  echo "benchmark_library=$(dpkg-query -W -f '${Version}' libbenchmark-dev 2> /dev/null || echo unknown)"
+  echo "finished=$(date -u +%Y-%m-%dT%H:%M:%SZ)"
+  echo "load_end=$(cut -d' ' -f1-3 /proc/loadavg)"
+} >> "$meta"
+
+python3 scripts/bench-report.py --dir "$out" --compile-commands build/host/compile_commands.json \
+  --out docs/performance.md
+echo "bench: wrote docs/performance.md (raw results in $out)"
