@@ -18,6 +18,7 @@ host_packages=(
   libgsl-dev               # tests: GSL's Akima interpolation as the reference
   libopencv-dev            # tests: cv::projectPoints as the reference; renderer: reads photographs
   opencv-doc               # renderer: real photographs for cluttered backgrounds
+  clang libclang-rt-dev    # fuzz preset: clang with libFuzzer and the sanitizer runtimes
 )
 # Cross build for the 64-bit ARM sensor head, with qemu to run its tests on this machine.
 cross_packages=(g++-aarch64-linux-gnu qemu-user)

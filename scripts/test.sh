@@ -48,6 +48,15 @@ if printf '%s\n' "${presets[@]}" | grep -qx host; then
   rm -f "$log"
 fi
 
+# A short libFuzzer run of every fuzz target (preset fuzz, clang), with the default presets.
+if printf '%s\n' "${presets[@]}" | grep -qx host; then
+  echo "=== fuzz: every target for ${MOCCD_FUZZ_SECONDS:-20} s (scripts/fuzz.sh)"
+  log=$(mktemp)
+  if scripts/fuzz.sh "${MOCCD_FUZZ_SECONDS:-20}" 2>&1 | tee "$log"; then result="passed"; else result="FAILED"; status=1; fi
+  summary+=("fuzz: ${result}: $(grep -cE '^fuzz_[a-z_]+ +[0-9]+ runs .* ok$' "$log" || true) targets ran clean")
+  rm -f "$log"
+fi
+
 echo
 echo "=== summary"
 printf '%s\n' "${summary[@]}"

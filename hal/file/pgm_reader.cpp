@@ -168,7 +168,14 @@ Status read_pgm(const char* path, ImageBuffer& out, Message& error) {
 
   if (bytes_per_sample == 1) {
     // Back to front, so no byte is overwritten before it is widened.
-    for (std::size_t i = samples; i-- > 0;) out.pixels[i] = bytes[i];
+    for (std::size_t i = samples; i-- > 0;) {
+      const unsigned char v = bytes[i];
+      if (v > maxval) {
+        error.set("%s: sample %zu is %u, above maxval %ld", path, i, v, maxval);
+        return Status::kFormatError;
+      }
+      out.pixels[i] = v;
+    }
   } else {
     for (std::size_t i = 0; i < samples; ++i) {
       const std::uint16_t v = static_cast<std::uint16_t>((bytes[2 * i] << 8) | bytes[2 * i + 1]);

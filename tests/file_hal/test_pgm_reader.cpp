@@ -144,6 +144,15 @@ TEST(PgmReader, SampleAboveMaxval) {
   check_error(dir.file("s.pgm"), Status::kFormatError, "sample 12 is 1024");
 }
 
+// Found by fuzz_pgm_reader: 8-bit data was widened without the check the 16-bit path has, so a
+// file with maxval 1 and a sample of 135 was accepted.
+TEST(PgmReader, SampleAboveMaxvalIn8BitData) {
+  std::string bytes = "P5\n7 5\n1\n";
+  for (int i = 0; i < 35; ++i) bytes += static_cast<char>(i == 20 ? 135 : i % 2);
+  write_bytes(dir.file("s.pgm"), bytes);
+  check_error(dir.file("s.pgm"), Status::kFormatError, "sample 20 is 135, above maxval 1");
+}
+
 TEST(PgmReader, DirectoryInsteadOfFile) {
   write_bytes(dir.file("d/x"), "");
   check_error(dir.file("d"), Status::kIoError, "not a regular file");
