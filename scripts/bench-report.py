@@ -203,8 +203,12 @@ def main():
 
     w("## The targets of issue 10")
     w("")
+    share3 = bench.counter("BM_TrackerFrame/3", "tracking_share")
     w("One core of this host, three VGA cameras, the three-filter variant {ca, cv, cp}, the tracker's current "
-      "default settings (`TrackerConfig`, `MoccdParams`).")
+      "default settings (`TrackerConfig`, `MoccdParams`). The issue asks for the settings that reach the "
+      "evaluation's accuracy; at these defaults "
+      + (f"{100 * share3:.0f} % of this sequence's frames end in state tracking, " if share3 is not None else "")
+      + "so read the figures as the cost of the current settings, and rerun this script when they change.")
     w("")
     w("| target | measured | met |")
     w("|---|---|---|")
@@ -423,12 +427,19 @@ def main():
       "plugin, so there are no aarch64 instruction counts here; run the same binary on the board (or "
       "`perf stat -e instructions` there) for them.")
     if aarch64:
-        same = (aarch64.get("iterations_per_frame") == host_info.get("iterations_per_frame") and
-                aarch64.get("tracking_share") == host_info.get("tracking_share"))
+        same_work = (aarch64.get("iterations_per_frame") == host_info.get("iterations_per_frame") and
+                     aarch64.get("tracking_share") == host_info.get("tracking_share"))
+        a_sum, h_sum = aarch64.get("phi_checksum"), host_info.get("phi_checksum")
+        if a_sum and h_sum:
+            diff = abs(float(a_sum) - float(h_sum)) / max(abs(float(h_sum)), 1e-300)
+            poses = "bit for bit the same poses" if a_sum == h_sum else f"poses whose checksum differs by {diff:.1e} (relative)"
+        else:
+            poses = "no pose checksum"
         w(f"Under qemu the aarch64 build tracked the same {frames_cg} frames with "
           f"{aarch64.get('iterations_per_frame')} iterations a frame and a tracking share of "
           f"{aarch64.get('tracking_share')} (host: {host_info.get('iterations_per_frame')} and "
-          f"{host_info.get('tracking_share')}): {'the same work' if same else 'different work: the builds diverge numerically'}.")
+          f"{host_info.get('tracking_share')}; {'the same work' if same_work else 'different work'}), "
+          f"and {poses} (sum of phi over the frames: aarch64 {a_sum}, host {h_sum}).")
     w("")
 
     # --- Memory ---

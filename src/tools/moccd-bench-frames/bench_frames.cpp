@@ -6,7 +6,8 @@
 // Tracker::step is timed, CLOCK_MONOTONIC (wall) and CLOCK_THREAD_CPUTIME_ID (CPU of this thread,
 // which leaves out the time other processes held the core) either side of it; the frame sets are
 // read before. Prints the distribution of the frame times (key=value lines) and, with --csv, one row a
-// frame. Under callgrind, --toggle-collect='moccd::Tracker::step*' counts the tracker alone.
+// frame, and a checksum of the reported poses to compare builds (host against aarch64). Under
+// callgrind, --toggle-collect='moccd::Tracker::step*' counts the tracker alone.
 #include <time.h>
 
 #include <algorithm>
@@ -80,6 +81,7 @@ struct FrameRecord {
   double cpu_ms;  // CPU of the tracking thread
   TrackState state;
   int iterations;  // summed over the instances
+  Real phi_sum;    // sum of the reported phi's components, to compare builds
 };
 
 // Median, spread, the frames over 3 times the median and the worst frame, of one clock.
@@ -156,7 +158,7 @@ int main(int argc, char** argv) {
     int iterations = 0;
     for (int i = 0; i < tracker->instance_count(); ++i) iterations += tracker->instance(i).result().iterations;
     record = FrameRecord{set->frame_index, static_cast<double>(t1 - t0) * 1e-6,
-                         static_cast<double>(c1 - c0) * 1e-6, out.state, iterations};
+                         static_cast<double>(c1 - c0) * 1e-6, out.state, iterations, out.phi.sum()};
     capture->release(set);
   }
   capture->stop();
@@ -165,10 +167,15 @@ int main(int argc, char** argv) {
   print_distribution("wall", records, &FrameRecord::ms);
   print_distribution("cpu", records, &FrameRecord::cpu_ms);
   long iterations = 0, tracking = 0;
+  Real phi_sum = 0;
   for (const FrameRecord& r : records) {
     iterations += r.iterations;
     tracking += r.state == TrackState::kTracking ? 1 : 0;
+    phi_sum += r.phi_sum;
   }
+  // Two builds that do the same arithmetic print the same sum; a difference in the last digits
+  // is floating-point rounding, a large one different tracks.
+  std::printf("phi_checksum=%.12e\n", phi_sum);
   std::printf("iterations_per_frame=%.3f\ntracking_share=%.3f\n",
               static_cast<double>(iterations) / static_cast<double>(records.size()),
               static_cast<double>(tracking) / static_cast<double>(records.size()));
