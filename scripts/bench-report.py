@@ -422,7 +422,7 @@ def main():
             w(f"| {share:.1f} % | `{short_name(name)}` |")
         w("")
     host_info = read_keys(os.path.join(d, "callgrind.3.txt"))
-    w(f"aarch64: {meta.get('aarch64_status', 'not attempted')}. qemu-aarch64 runs the cross-built "
+    w(f"aarch64: {meta.get('aarch64_status', 'not attempted')}. qemu-aarch64 can run the cross-built "
       "`moccd-bench-frames` but has no callgrind, and Debian's qemu-user ships no instruction-counting "
       "plugin, so there are no aarch64 instruction counts here; run the same binary on the board (or "
       "`perf stat -e instructions` there) for them.")
