@@ -297,10 +297,20 @@ def main():
     w("## Cost against work")
     w("")
     w("MOCCD fits with exactly 4 iterations (5 evaluations) and, except in the window series, a fixed window "
-      "of h = 10 (21 pixels a normal), so the work of a fit is known exactly: pixels sampled = the sum over "
-      "the evaluations of 2 h + 1 for every valid sample point. The pixels are counted outside the MOCCD by "
+      "of h = 10 (21 pixels a normal), so the work of a fit is known exactly: the window pixels = the sum over "
+      "the evaluations of 2 h + 1 for every valid sample point (the pixels every loop of the evaluation "
+      "visits; those outside the image or beyond the limb's far side are visited and skipped). The pixels are counted outside the MOCCD by "
       "replaying its iterates (`src/tools/moccd-bench/fit_work.cpp`). Each series is fitted with "
       "time = a + b pixels; b is the time per pixel of an evaluation, a the fixed cost of a fit.")
+    w("")
+    moccd_runs = [n for n in bench.runs if n.startswith("BM_Moccd")]
+    mismatches = sum(bench.counter(n, "replay_mismatches") or 0 for n in moccd_runs)
+    counted = sum(bench.counter(n, "fits") or 0 for n in moccd_runs)
+    unusable = [n for n in moccd_runs if (bench.counter(n, "usable_share") or 0) < 1]
+    w(f"Check of the count: in {mismatches:.0f} of the {counted:.0f} fits of the MOCCD benchmarks the "
+      "replay did not end where the fit did (0 means the pixels were counted on the fit's own iterates); "
+      + (f"fits that failed in the timed loop: {', '.join(unusable)}." if unusable
+         else "every timed fit was usable, as in the replay."))
     w("")
     series = [
         ("sample points K per camera", "BM_MoccdScaleSamples", (24, 48, 72, 96), "samples_per_camera"),

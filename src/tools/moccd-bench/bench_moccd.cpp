@@ -25,6 +25,7 @@ struct FitSet {
   long pixels = 0;
   long evaluations = 0;
   long iterations = 0;
+  long replay_mismatches = 0;  // fits whose replayed iterates did not end where the fit did
 };
 
 FitSet make_fit_set(const MoccdParams& params, int cameras) {
@@ -43,6 +44,7 @@ FitSet make_fit_set(const MoccdParams& params, int cameras) {
     set.pixels += work.pixels;
     set.evaluations += work.evaluations;
     set.iterations += work.iterations;
+    set.replay_mismatches += work.replay_matches ? 0 : 1;
   }
   return set;
 }
@@ -69,6 +71,7 @@ void run_fit_set(benchmark::State& state, const FitSet& set) {
   state.counters["pixels"] = static_cast<double>(set.pixels);
   state.counters["evaluations"] = static_cast<double>(set.evaluations);
   state.counters["iterations"] = static_cast<double>(set.iterations);
+  state.counters["replay_mismatches"] = static_cast<double>(set.replay_mismatches);
   state.counters["samples_per_camera"] = set.params.samples_per_camera;
   state.counters["cameras"] = set.cameras;
   // The replay that counted the pixels must have seen the same fits the timed loop ran.

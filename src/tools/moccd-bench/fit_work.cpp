@@ -52,6 +52,7 @@ FitWork fit_work(const MoccdParams& params, const PersonDimensions& person, cons
     scratch.configure(fixed, person, error);
     const MoccdResult& stopped = scratch.fit(rig, images, prior_mean, prior_cov);
     work.pixels += sampled_pixels(params, limb, rig, images, stopped.mean, stopped.cov);
+    if (i == full.iterations) work.replay_matches = stopped.mean == full.mean && stopped.cov == full.cov;
   }
   return work;
 }

@@ -1,6 +1,7 @@
 // The work of a MOCCD fit in pixels, counted outside the fit (the MOCCD exposes no counter): every
-// evaluation samples 2 h_k + 1 pixels along the normal of every valid sample point of every camera
-// with an image, h_k from the curve's uncertainty under the covariance of that iteration. The
+// evaluation visits 2 h_k + 1 window pixels along the normal of every valid sample point of every
+// camera with an image, h_k from the curve's uncertainty under the covariance of that iteration
+// (pixels outside the image or beyond the limb's far side are visited and skipped). The
 // iterates of a fit are replayed by fits with a fixed number of iterations (the loop is
 // deterministic, so a fit stopped after i iterations has the mean and covariance the full fit used
 // in iteration i + 1).
@@ -26,6 +27,9 @@ struct FitWork {
   int iterations = 0;
   int evaluations = 0;  // iterations + the final evaluation of the quality figures
   long pixels = 0;      // sampled over all evaluations
+  // The replay's last fit (stopped after `iterations`) ended where the full fit did: the replayed
+  // iterates are the full fit's.
+  bool replay_matches = false;
 };
 
 // The work of moccd.fit(rig, images, prior_mean, prior_cov) under moccd's parameters. Uses
