@@ -137,7 +137,7 @@ def main():
     bench = Bench(os.path.join(d, "bench.json"))
     ctx = bench.context
     long_run = read_keys(os.path.join(d, "long_run.txt"))
-    aarch64 = read_keys(os.path.join(d, "aarch64.txt"))
+    aarch64 = read_keys(os.path.join(d, "aarch64.3.txt"))
     heap = []
     heap_path = os.path.join(d, "heap_tests.txt")
     if os.path.exists(heap_path):
@@ -219,8 +219,8 @@ def main():
     if marginal:
         m = spread(marginal)
         w(f"| <= 10 ns per pixel per iteration inside the MOCCD | {fmt_spread(marginal, fmt_ns)} for one more "
-          f"iteration (fit of 2 minus fit of 1 iteration, over the pixels it samples); the whole default fit, "
-          f"everything included: {fmt_spread(whole_fit_px, fmt_ns)} a sampled pixel of an evaluation "
+          f"iteration (fit of 2 minus fit of 1 iteration, over its window pixels); the whole default fit, "
+          f"everything included: {fmt_spread(whole_fit_px, fmt_ns)} a window pixel of an evaluation "
           f"| {'yes' if m[0] <= 10e-9 else f'no, {m[0] / 10e-9:.1f} times the target'} |")
     if long_run:
         over = int(long_run.get("wall_frames_over_3x_median", "-1"))
@@ -275,7 +275,7 @@ def main():
         iters = bench.counter("BM_MoccdFit", "iterations") / fits
         px = bench.counter("BM_MoccdFit", "pixels") / fits
         row("BM_MoccdFit", "one MOCCD fit, default settings", "fits",
-            f"{iters:.1f} iterations a fit, {px:.0f} pixels sampled a fit")
+            f"{iters:.1f} iterations a fit, {px:.0f} window pixels a fit")
     for n in (1, 2, 4):
         name = f"BM_MoccdFitIterations/{n}"
         if bench.has(name):
@@ -408,18 +408,30 @@ def main():
       f"all {frames_cg} frames of the sequence once from the coarse initial pose: instructions executed "
       "inside `Tracker::step` only (repeatable, unlike seconds).")
     w("")
-    w("| filters | instructions a frame | MOCCD iterations a frame | instructions an iteration |")
-    w("|---|---|---|---|")
+    w("aarch64: the cross build of the same loop under `qemu-aarch64 -plugin` with "
+      "`scripts/qemu-insn-count.c` (qemu has no callgrind), which counts the whole process; each run is "
+      "repeated with `--no-track` and the difference is the tracker's.")
+    w("")
+    w("| filters | x86-64 instructions a frame | aarch64 instructions a frame | aarch64 / x86-64 | "
+      "MOCCD iterations a frame | x86-64 instructions an iteration |")
+    w("|---|---|---|---|---|---|")
     ir = {}
+    ir_a64 = {}
     for filters in (1, 2, 3):
         total = callgrind_total(os.path.join(d, f"callgrind.{filters}.out"))
         info = read_keys(os.path.join(d, f"callgrind.{filters}.txt"))
+        a_run = read_keys(os.path.join(d, f"aarch64.{filters}.txt"))
+        a_base = read_keys(os.path.join(d, f"aarch64.{filters}.baseline.txt"))
+        if "guest_instructions" in a_run and "guest_instructions" in a_base and frames_cg:
+            ir_a64[filters] = (int(a_run["guest_instructions"]) - int(a_base["guest_instructions"])) / frames_cg
         if total is None or not frames_cg:
-            w(f"| {filters} | not measured | | |")
+            w(f"| {filters} | not measured | | | | |")
             continue
         ir[filters] = total / frames_cg
         its = float(info.get("iterations_per_frame", "0") or 0)
-        w(f"| {filters} | {ir[filters] / 1e6:.1f} million | {its:.1f} | "
+        a_text = f"{ir_a64[filters] / 1e6:.1f} million" if filters in ir_a64 else "not measured"
+        ratio = f"{ir_a64[filters] / ir[filters]:.2f}" if filters in ir_a64 else ""
+        w(f"| {filters} | {ir[filters] / 1e6:.1f} million | {a_text} | {ratio} | {its:.1f} | "
           f"{(ir[filters] / its / 1e6) if its else float('nan'):.2f} million |")
     w("")
     top = callgrind_functions(os.path.join(d, "callgrind.3.annotate.txt"), 8)
@@ -432,10 +444,8 @@ def main():
             w(f"| {share:.1f} % | `{short_name(name)}` |")
         w("")
     host_info = read_keys(os.path.join(d, "callgrind.3.txt"))
-    w(f"aarch64: {meta.get('aarch64_status', 'not attempted')}. qemu-aarch64 can run the cross-built "
-      "`moccd-bench-frames` but has no callgrind, and Debian's qemu-user ships no instruction-counting "
-      "plugin, so there are no aarch64 instruction counts here; run the same binary on the board (or "
-      "`perf stat -e instructions` there) for them.")
+    w(f"aarch64 under qemu: {meta.get('aarch64_status', 'not attempted')}. The counts are exact for the "
+      "build, but say nothing about the board's speed by themselves: see the budget below.")
     if aarch64:
         same_work = (aarch64.get("iterations_per_frame") == host_info.get("iterations_per_frame") and
                      aarch64.get("tracking_share") == host_info.get("tracking_share"))
@@ -481,14 +491,23 @@ def main():
     w("")
     if 3 in ir and med:
         ipns = ir[3] / med[0] / 1e9
-        lo_t = ir[3] * 1.0 / (1.5 * 1.5e9)
-        hi_t = ir[3] * 1.3 / (0.8 * 1.5e9)
+        measured_a64 = 3 in ir_a64
+        a64 = ir_a64[3] if measured_a64 else ir[3]
+        more = 1.0 if measured_a64 else 1.3  # the unmeasured aarch64/x86-64 ratio, at its worst
+        lo_t = a64 / (1.5 * 1.5e9)
+        hi_t = a64 * more / (0.8 * 1.5e9)
         w(f"Measured here: {ir[3] / 1e6:.0f} million x86-64 instructions a frame (three filters) in "
-          f"{fmt_time(med[0])} of CPU, {ipns:.1f} instructions a nanosecond (several a cycle at a clock above "
-          "the nominal one), so scaling seconds by the ratio of the clocks would flatter the board. The estimate therefore starts from the instruction count and assumes:")
+          f"{fmt_time(med[0])} of CPU, {ipns:.1f} instructions a nanosecond ({ipns * 1e3 / float(ctx.get('mhz_per_cpu', 1)):.1f} "
+          f"a cycle at the reported {ctx.get('mhz_per_cpu', '?')} MHz), so scaling seconds by the ratio of the "
+          "clocks would flatter the board. The "
+          "estimate therefore starts from the instruction count and assumes:")
         w("")
-        w("- the aarch64 build executes 1.0 to 1.3 times as many instructions as x86-64 (not measured: see "
-          "above);")
+        if measured_a64:
+            w(f"- the aarch64 build's {a64 / 1e6:.0f} million instructions a frame, as counted under qemu "
+              "above (measured; the board runs the same binary);")
+        else:
+            w("- the aarch64 build executes 1.0 to 1.3 times as many instructions as x86-64 (not measured: "
+              "the aarch64 count did not run);")
         w("- a Cortex-A72 sustains 0.8 to 1.5 instructions a cycle on this scalar double-precision code "
           "(an assumption for its 3-wide out-of-order core, not a measurement);")
         w("- 1.5 GHz (Raspberry Pi 4 class).")

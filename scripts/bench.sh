@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # The benchmark suite of issue 10: builds what it needs (host preset, and the aarch64 cross build
 # of the frame loop when its files are there), renders one benchmark sequence with its fixed seed,
-# runs every benchmark and writes docs/performance.md. Every figure in that file comes from here.
+# runs every benchmark, counts instructions (callgrind on the host, a qemu plugin for aarch64) and
+# writes docs/performance.md. Every figure in that file comes from here.
 #
 # Usage: scripts/bench.sh [--sequence NAME] [--repetitions N] [--long-frames N] [--no-aarch64]
 #   --sequence NAME   sequence of the short suite to benchmark on (default s13_pointing_pointing)
 #   --repetitions N   repetitions of every Google Benchmark (default 5)
 #   --long-frames N   frames of the long run, the replay looped (default 900)
-#   --no-aarch64      skip the cross build and its run under qemu
+#   --no-aarch64      skip the cross build and its instruction counts under qemu
 # Run it on a machine as quiet as you can get: the report records the load average at start and
 # end. Timed runs are not niced.
 set -euo pipefail
@@ -98,25 +99,38 @@ done
 callgrind_annotate --inclusive=no "$out/callgrind.3.out" > "$out/callgrind.3.annotate.txt" 2> /dev/null
 echo "callgrind_frames=$callgrind_frames" >> "$meta"
 
-# The board's build: the same frame loop, cross-compiled, run under qemu. qemu says nothing about
-# the board's speed and has no callgrind, so this only checks that the aarch64 build tracks the
-# same frames the same way (iterations and states).
+# The board's build: the same frame loop, cross-compiled, run under qemu-aarch64 with a small
+# instruction-counting plugin (scripts/qemu-insn-count.c; qemu has no callgrind). The count is of
+# the whole process, so each run is repeated with --no-track and the difference is the tracker's.
+# qemu says nothing about the board's speed; the counts and the pose checksum are what it gives.
 aarch64_status="skipped (--no-aarch64)"
 if [ "$aarch64" = 1 ]; then
   if [ -d build/deps/aarch64 ] && command -v aarch64-linux-gnu-g++ > /dev/null &&
-     command -v qemu-aarch64 > /dev/null; then
-    echo "bench: aarch64 cross build of the frame loop, run under qemu"
-    if cmake --preset aarch64 > "$out/configure-aarch64.log" 2>&1 &&
-       cmake --build --preset aarch64 -j "$jobs" --target moccd-bench-frames > "$out/build-aarch64.log" 2>&1 &&
-       qemu-aarch64 -L /usr/aarch64-linux-gnu build/aarch64/src/tools/moccd-bench-frames/moccd-bench-frames \
-         --sequence "$frames" --frames "$callgrind_frames" --filters 3 > "$out/aarch64.txt" 2>&1; then
+     command -v qemu-aarch64 > /dev/null && command -v cc > /dev/null; then
+    echo "bench: aarch64 cross build of the frame loop, instruction counts under qemu"
+    plugin=$out/qemu-insn-count.so
+    a64=build/aarch64/src/tools/moccd-bench-frames/moccd-bench-frames
+    run_a64() {
+      qemu-aarch64 -L /usr/aarch64-linux-gnu -plugin "$plugin" "$a64" --sequence "$frames" \
+        --frames "$callgrind_frames" "$@"
+    }
+    if cc -std=c11 -O2 -shared -fPIC -o "$plugin" scripts/qemu-insn-count.c > "$out/plugin-aarch64.log" 2>&1 &&
+       cmake --preset aarch64 > "$out/configure-aarch64.log" 2>&1 &&
+       cmake --build --preset aarch64 -j "$jobs" --target moccd-bench-frames > "$out/build-aarch64.log" 2>&1; then
       aarch64_status="ran"
+      for filters in 1 2 3; do
+        if ! run_a64 --filters "$filters" > "$out/aarch64.$filters.txt" 2>&1 ||
+           ! run_a64 --filters "$filters" --no-track > "$out/aarch64.$filters.baseline.txt" 2>&1 ||
+           ! grep -q guest_instructions "$out/aarch64.$filters.txt"; then
+          aarch64_status="failed under qemu (see $out/aarch64.$filters*.txt)"
+        fi
+      done
       echo "aarch64_compiler=$(aarch64-linux-gnu-g++ --version | head -n 1)" >> "$meta"
     else
-      aarch64_status="failed (see $out/*aarch64.log)"
+      aarch64_status="failed to build (see $out/*aarch64.log)"
     fi
   else
-    aarch64_status="skipped (no build/deps/aarch64, aarch64-linux-gnu-g++ or qemu-aarch64: run scripts/setup.sh)"
+    aarch64_status="skipped (no build/deps/aarch64, aarch64-linux-gnu-g++, cc or qemu-aarch64: run scripts/setup.sh)"
   fi
 fi
 

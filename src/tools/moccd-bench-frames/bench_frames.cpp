@@ -1,4 +1,4 @@
-// moccd-bench-frames --sequence DIR [--frames N] [--filters 1|2|3] [--csv FILE]
+// moccd-bench-frames --sequence DIR [--frames N] [--filters 1|2|3] [--csv FILE] [--no-track]
 //
 // Replays the sequence through the file HAL in a loop (timestamps keep increasing across loops,
 // the tracker sees the limb jump back at every wrap) and tracks N frames (default 300) with the
@@ -7,7 +7,9 @@
 // which leaves out the time other processes held the core) either side of it; the frame sets are
 // read before. Prints the distribution of the frame times (key=value lines) and, with --csv, one row a
 // frame, and a checksum of the reported poses to compare builds (host against aarch64). Under
-// callgrind, --toggle-collect='moccd::Tracker::step*' counts the tracker alone.
+// callgrind, --toggle-collect='moccd::Tracker::step*' counts the tracker alone. --no-track does
+// everything but Tracker::step, so that a whole-process instruction count (qemu's plugin, see
+// scripts/bench.sh) minus the same count with --no-track is the tracker's.
 #include <time.h>
 
 #include <algorithm>
@@ -30,6 +32,7 @@ struct Options {
   int frames = 300;
   int filters = 3;
   std::string csv;
+  bool track = true;
 };
 
 bool parse(int argc, char** argv, Options& o) {
@@ -43,6 +46,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.filters = std::atoi(argv[++i]);
     } else if (std::strcmp(argv[i], "--csv") == 0 && has_value) {
       o.csv = argv[++i];
+    } else if (std::strcmp(argv[i], "--no-track") == 0) {
+      o.track = false;
     } else {
       return false;
     }
@@ -119,7 +124,8 @@ int main(int argc, char** argv) {
   Options options;
   if (!parse(argc, argv, options)) {
     std::fprintf(stderr,
-                 "usage: moccd-bench-frames --sequence DIR [--frames N] [--filters 1|2|3] [--csv FILE]\n");
+                 "usage: moccd-bench-frames --sequence DIR [--frames N] [--filters 1|2|3] [--csv FILE] "
+                 "[--no-track]\n");
     return 2;
   }
   hal::FileCaptureConfig config;
@@ -152,7 +158,7 @@ int main(int argc, char** argv) {
     TrackOutput out;
     const std::uint64_t c0 = now_ns(CLOCK_THREAD_CPUTIME_ID);
     const std::uint64_t t0 = now_ns(CLOCK_MONOTONIC);
-    tracker->step(set->frame_index, set->timestamp_ns, images, out);
+    if (options.track) tracker->step(set->frame_index, set->timestamp_ns, images, out);
     const std::uint64_t t1 = now_ns(CLOCK_MONOTONIC);
     const std::uint64_t c1 = now_ns(CLOCK_THREAD_CPUTIME_ID);
     int iterations = 0;
