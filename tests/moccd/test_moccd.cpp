@@ -6,6 +6,7 @@
 #include <random>
 
 #include "heap_counter.hpp"
+#include "moccd/contour.hpp"
 #include "moccd/moccd.hpp"
 #include "synthetic_views.hpp"
 
@@ -60,6 +61,66 @@ TEST(MoccdFit, ReturnsToTheTruthFromPerturbedStartsOnCleanViews) {
     }
     CHECK_TRUE(r.confirmation > 0.8);
   }
+}
+
+// RMS over cameras and sample points of how far the contour of `a` lies from that of `b` along
+// b's normals, in pixels: what the images can see of the difference between two poses.
+static double contour_offset_px(const Scene& scene, const Phi& a, const Phi& b) {
+  LimbContour limb;
+  Message error;
+  CHECK_TRUE(ok(limb.configure(scene.person, 48, error)));
+  double sum = 0;
+  int n = 0;
+  for (int c = 0; c < scene.rig.camera_count; ++c) {
+    CameraContour ca, cb;
+    CHECK_TRUE(ok(limb.compute(a, scene.rig.cameras[c], ca)));
+    CHECK_TRUE(ok(limb.compute(b, scene.rig.cameras[c], cb)));
+    for (int k = 0; k < cb.sample_count; ++k) {
+      const double d = cb.samples[k].normal.dot(ca.samples[k].point - cb.samples[k].point);
+      sum += d * d;
+      ++n;
+    }
+  }
+  return std::sqrt(sum / n);
+}
+
+// The confirmation measurement separates converged fits from failed ones. Failed: a prior so tight
+// (0.5 mm, 1 mrad) around a pose 1 to 3 cm and 0.025 to 0.075 rad off that the fit cannot leave
+// it, as a fit stuck in a local minimum is. Every converged fit must score above the tracker's
+// tracking threshold (0.6); every stuck fit whose contour lies more than 4 px off the silhouette
+// (RMS) below its degraded threshold (0.4), and one within 1.5 px (the confirmation's tolerance)
+// above 0.6. In between the measure falls gradually (measured: 2.2 to 3.4 px give 0.59 to 0.45).
+// An offset mostly in depth moves the contours little: no image measure can see it.
+TEST(MoccdFit, ConfirmationSeparatesConvergedFromStuckFits) {
+  Scene scene;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> gauss(0, 1);
+  Phi tight_sigma;
+  tight_sigma << 5e-4, 5e-4, 5e-4, 1e-3, 1e-3, 1e-3, 1e-3, 5e-4, 5e-4;
+  const PhiCov tight = tight_sigma.cwiseProduct(tight_sigma).asDiagonal();
+  int failed_fits = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const MoccdResult& good =
+        scene.moccd.fit(scene.rig, scene.views.views, perturbed(scene.truth, rng, 0.02, 0.05),
+                        test_prior_cov());
+    CHECK_TRUE(good.usable());
+    const double converged = good.confirmation;
+    // Exactly `size` from the truth at p1, and size * 2.5 rad on every angle.
+    const double size = 0.01 + 0.02 * (trial % 8) / 7.0;
+    Phi off = scene.truth;
+    off.head<3>() += size * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    for (int i = kAlpha1; i <= kBeta2; ++i) off[i] += (rng() & 1 ? 2.5 : -2.5) * size;
+    const MoccdResult& stuck = scene.moccd.fit(scene.rig, scene.views.views, off, tight);
+    const double offset_px = contour_offset_px(scene, stuck.mean, scene.truth);
+    if (offset_px > 4) ++failed_fits;
+    if (!(converged > 0.6) || (offset_px > 4 && !(stuck.confirmation < 0.4)) ||
+        (offset_px < 1.5 && !(stuck.confirmation > 0.6))) {
+      FAIL(StringFromFormat("trial %d: converged %.3f, stuck %.3f with its contour %.1f px off",
+                            trial, converged, stuck.confirmation, offset_px)
+               .asCharString());
+    }
+  }
+  CHECK_TRUE(failed_fits >= 6);  // the test must see failed fits to say anything
 }
 
 TEST(MoccdFit, CovarianceContractsAndStaysSymmetricPositive) {
