@@ -322,3 +322,46 @@ TEST(Renderer, FileHalReplaysTheRenderedSequenceWithoutHeap) {
   CHECK_TRUE(matches);
   CHECK_TRUE(capture.stats().errors == 0);
 }
+
+TEST(Renderer, MotionBlurSoftensTheMovingLimbOnly) {
+  // The same frame of a fast lateral motion, without and with motion blur over a long exposure:
+  // the blurred limb's outline has less gradient energy; the static background keeps its own.
+  SequenceSpec spec = small_spec(HandConfiguration::kOutstretched, MotionKind::kLateral, 1, 1.0);
+  spec.frames = 5;  // frame 4 (1 s) is mid-stroke: the limb moves fastest
+  spec.rig = "mono";
+  spec.exposure_time = 0.05;
+  const Rendered sharp = render_once("blur_off", spec, false);
+  spec.motion_blur = 8;
+  const Rendered blurred = render_once("blur_on", spec, false);
+  CHECK_TRUE(sharp.ok && blurred.ok);
+  const cv::Mat a = cv::imread(sharp.dir + "/cam0/000004.pgm", cv::IMREAD_UNCHANGED);
+  const cv::Mat b = cv::imread(blurred.dir + "/cam0/000004.pgm", cv::IMREAD_UNCHANGED);
+  const cv::Mat labels = cv::imread(sharp.dir + "/labels/cam0/000004.pgm", cv::IMREAD_UNCHANGED);
+  double limb[2] = {0, 0}, scene[2] = {0, 0};
+  const cv::Mat* images[2] = {&a, &b};
+  for (int y = 3; y + 3 < labels.rows; ++y) {
+    for (int x = 3; x + 3 < labels.cols; ++x) {
+      // Near the outline of forearm or hand (labels 3, 4), or far from any limb part.
+      bool near_limb = false, near_any = false;
+      for (int dy = -3; dy <= 3; ++dy) {
+        for (int dx = -3; dx <= 3; ++dx) {
+          const int l = labels.at<unsigned char>(y + dy, x + dx);
+          near_limb = near_limb || l == 3 || l == 4;
+          near_any = near_any || l != 0;
+        }
+      }
+      for (int i = 0; i < 2; ++i) {
+        const cv::Mat& m = *images[i];
+        const double g = std::abs(m.at<unsigned char>(y, x + 1) - m.at<unsigned char>(y, x - 1)) +
+                         std::abs(m.at<unsigned char>(y + 1, x) - m.at<unsigned char>(y - 1, x));
+        if (near_limb) limb[i] += g;
+        if (!near_any) scene[i] += g;
+      }
+    }
+  }
+  CHECK_TRUE(limb[0] > 0 && scene[0] > 0);
+  CHECK_TEXT(limb[1] < 0.9 * limb[0], StringFromFormat("limb gradient %g -> %g", limb[0], limb[1]).asCharString());
+  DOUBLES_EQUAL(1.0, scene[1] / scene[0], 0.01);
+  std::filesystem::remove_all(sharp.dir);
+  std::filesystem::remove_all(blurred.dir);
+}
