@@ -1,0 +1,168 @@
+#include "replay_fixture.hpp"
+
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+#include "file/file_capture.hpp"
+#include "moccd/hal/frozen_frame.hpp"
+#include "moccd/io/rig_io.hpp"
+#include "moccd/io/sequence.hpp"
+#include "synthetic_views.hpp"
+
+namespace moccd {
+namespace test {
+namespace {
+
+void write_pgm(const std::string& path, const ImageView& image) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path);
+  std::fprintf(f, "P5\n%d %d\n255\n", image.width, image.height);
+  std::vector<unsigned char> row(static_cast<std::size_t>(image.width));
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) row[static_cast<std::size_t>(x)] = static_cast<unsigned char>(image.at(x, y));
+    std::fwrite(row.data(), 1, row.size(), f);
+  }
+  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+// The folder, made before main() so that no test's leak check sees its allocations.
+class ReplayFolder {
+ public:
+  ReplayFolder() {
+    char pattern[] = "/tmp/moccd_replay_XXXXXX";
+    if (::mkdtemp(pattern) == nullptr) throw std::runtime_error("mkdtemp failed");
+    dir_ = pattern;
+    const Rig rig = make_test_rig(3);
+    std::string error;
+    if (!ok(save_rig(dir_ + "/rig.yaml", rig, error))) throw std::runtime_error(error);
+    SequenceInfo info;
+    info.name = "reliability_screw";
+    info.frames = kReplayFrames;
+    info.fps = kReplayFps;
+    info.person = test_person();
+    info.init = replay_init();
+    info.motion = "screw";
+    if (!ok(save_sequence_info(dir_, info, error))) throw std::runtime_error(error);
+    for (int c = 0; c < rig.camera_count; ++c) std::filesystem::create_directories(dir_ + "/cam" + std::to_string(c));
+    for (int f = 0; f < kReplayFrames; ++f) {
+      ViewStyle style;
+      style.seed = 100 + static_cast<std::uint32_t>(f);
+      SyntheticViews views;
+      render_silhouettes(rig, info.person, replay_truth(f), style, views);
+      for (int c = 0; c < rig.camera_count; ++c) {
+        char name[64];
+        std::snprintf(name, sizeof name, "/cam%d/%06d.pgm", c, f);
+        write_pgm(dir_ + name, views.views[c]);
+      }
+    }
+    // Read it back once: yaml-cpp builds tables on first use and keeps them, which the leak check
+    // of the first test would otherwise report.
+    Rig read_rig;
+    if (!ok(load_sequence(dir_, info, read_rig, error))) throw std::runtime_error(error);
+  }
+  ~ReplayFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+};
+
+const ReplayFolder& folder() {
+  static const ReplayFolder instance;
+  return instance;
+}
+const bool kFolderMadeBeforeTests = !folder().dir().empty();
+
+}  // namespace
+
+Phi replay_truth(int frame) {
+  const double t = frame / kReplayFps;
+  Phi phi = test_phi();
+  phi[kBeta2] += 0.35 * std::sin(2 * M_PI * t / 0.8);
+  phi[kAlpha2] += 0.15 * std::sin(2 * M_PI * t / 0.8);
+  phi[kP1x] += 0.02 * std::sin(2 * M_PI * t / 1.6);
+  return phi;
+}
+
+Phi replay_init() {
+  Phi init = replay_truth(0);
+  init[kP1x] += 0.03;
+  init[kP1y] -= 0.02;
+  init[kP1z] += 0.03;
+  init[kAlpha1] += 0.06;
+  init[kBeta2] -= 0.06;
+  init[kR1] = 0.05;
+  init[kR4] = 0.045;
+  return init;
+}
+
+const std::string& replay_dir() {
+  (void)kFolderMadeBeforeTests;
+  return folder().dir();
+}
+
+void run_replay(const hal::FaultPlan& faults, const TrackerConfig& config, ReplayRun& run,
+                bool detect_frozen) {
+  run = ReplayRun{};
+  if (std::getenv("MOCCD_RELIABILITY_NO_FREEZE_DETECTOR") != nullptr) detect_frozen = false;
+  hal::FrozenFrameDetector frozen;
+  hal::FileCaptureConfig capture_config;
+  capture_config.sequence_dir = replay_dir();
+  capture_config.faults = faults;
+  hal::FileCapture capture(capture_config);
+  run.start = capture.init_status();
+  if (!ok(run.start)) return;
+  Tracker tracker;
+  Message error;
+  run.start = tracker.init(config, capture.rig(), capture.sequence().person, capture.sequence().init, error);
+  if (!ok(run.start)) return;
+  run.start = capture.start();
+  if (!ok(run.start)) return;
+  for (;;) {
+    const hal::FrameSet* set = nullptr;
+    const Status s = capture.acquire(&set, 1000);
+    if (s == Status::kEndOfStream || !ok(s) || run.frames >= kReplayFrames) {
+      if (set != nullptr) capture.release(set);
+      break;
+    }
+    // As the daemon's pipeline: a camera that is not present gives an invalid view; and a
+    // camera that repeats its last image is frozen, its stale image left out.
+    ImageView images[capacity::kMaxCameras];
+    FrameRecord& r = run.records[run.frames++];
+    for (int c = 0; c < set->camera_count && c < capacity::kMaxCameras; ++c) {
+      const ImageView image = set->cameras[c].present ? set->cameras[c].image : ImageView{};
+      if (detect_frozen && frozen.repeated(c, image)) {
+        ++r.frozen;
+        continue;
+      }
+      if (!image.valid()) continue;
+      images[c] = image;
+      ++r.present;
+    }
+    TrackOutput out;
+    tracker.step(set->frame_index, set->timestamp_ns, images, out);
+    r.frame_index = set->frame_index;
+    r.timestamp_ns = set->timestamp_ns;
+    r.skew_ns = set->skew_ns;
+    r.state = out.state;
+    r.pose_valid = out.pose_valid;
+    r.camera_mask = out.camera_mask;
+    r.cameras_used = out.cameras_used;
+    r.phi = out.phi;
+    r.error = point_errors(out.phi, replay_truth(static_cast<int>(set->frame_index)), test_person()).max();
+    capture.release(set);
+  }
+  capture.stop();
+}
+
+}  // namespace test
+}  // namespace moccd

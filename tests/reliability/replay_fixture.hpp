@@ -1,0 +1,61 @@
+// A rendered replay for the fault and determinism tests: a moving forearm (a screw-tightening
+// motion with reversals) seen by the test rig of synthetic_views.hpp as the model's own
+// silhouettes, written once per test process as a sequence folder (rig.yaml, sequence.yaml,
+// camN/NNNNNN.pgm), and a driver that replays it through the file HAL (with a FaultPlan) into the
+// tracker, as the daemon's pipeline does, recording what the tracker said about every frame.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "file/fault_plan.hpp"
+#include "moccd/limb_model.hpp"
+#include "moccd/rig.hpp"
+#include "moccd/track_output.hpp"
+#include "moccd/tracker.hpp"
+#include "moccd/types.hpp"
+
+namespace moccd {
+namespace test {
+
+inline constexpr int kReplayFrames = 32;
+inline constexpr double kReplayFps = 25;
+
+// True pose of every frame of the replay.
+Phi replay_truth(int frame);
+
+// The coarse initial pose the sequence gives (a few cm and degrees off frame 0's truth).
+Phi replay_init();
+
+// The sequence folder, rendered and written on first use (before any test runs, see the .cpp),
+// removed when the process ends.
+const std::string& replay_dir();
+
+struct FrameRecord {
+  std::uint64_t frame_index = 0;
+  std::uint64_t timestamp_ns = 0;
+  std::int64_t skew_ns = 0;
+  int present = 0;  // cameras the file HAL delivered
+  TrackState state = TrackState::kLost;
+  bool pose_valid = false;
+  std::uint8_t camera_mask = 0;
+  std::uint8_t cameras_used = 0;
+  int frozen = 0;    // cameras whose image repeated their previous one (left out)
+  double error = 0;  // largest of the p1, p2, p3 distances to the truth (m)
+  Phi phi = Phi::Zero();
+};
+
+struct ReplayRun {
+  Status start = Status::kOk;
+  int frames = 0;
+  FrameRecord records[kReplayFrames];
+};
+
+// Replays replay_dir() with `faults` through FileCapture into a Tracker with `config`. A camera
+// whose image repeats its previous one is left out (hal::FrozenFrameDetector) unless
+// detect_frozen is false or the environment has MOCCD_RELIABILITY_NO_FREEZE_DETECTOR set.
+void run_replay(const hal::FaultPlan& faults, const TrackerConfig& config, ReplayRun& run,
+                bool detect_frozen = true);
+
+}  // namespace test
+}  // namespace moccd
