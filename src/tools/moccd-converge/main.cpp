@@ -34,6 +34,7 @@ struct Options {
   int every = 10;               // every Nth frame with ground truth
   double converged_cm = 2.0;
   unsigned seed = 1;
+  std::vector<int> cameras;  // empty: all
   std::vector<std::string> dirs;
 };
 
@@ -49,6 +50,7 @@ const char* kUsage =
     "  --every N              every Nth frame (default 10)\n"
     "  --converged-cm X       a fit has returned when p1, p2 and p3 are all within X cm (default 2)\n"
     "  --seed N               random seed (default 1)\n"
+    "  --cameras LIST         comma-separated camera indices to fit with (default all)\n"
     "  --help                 this text\n";
 
 bool parse(int argc, char** argv, Options& o) {
@@ -78,6 +80,15 @@ bool parse(int argc, char** argv, Options& o) {
       o.every = std::atoi(argv[++i]);
     } else if (a == "--converged-cm" && has_value) {
       o.converged_cm = std::atof(argv[++i]);
+    } else if (a == "--cameras" && has_value) {
+      const std::string list = argv[++i];
+      for (std::size_t at = 0; at <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', at), list.size());
+        const std::string item = list.substr(at, comma - at);
+        if (item.size() != 1 || item[0] < '0' || item[0] >= '0' + capacity::kMaxCameras) return false;
+        o.cameras.push_back(item[0] - '0');
+        at = comma + 1;
+      }
     } else if (a == "--seed" && has_value) {
       o.seed = static_cast<unsigned>(std::atoi(argv[++i]));
     } else if (a.size() > 1 && a[0] == '-') {
@@ -106,6 +117,7 @@ Phi phi_of(const LimbPoints& truth, const Phi& init) {
 
 struct Outcome {
   double error_cm[3];
+  double along_cm;  // |component of the wrist's error along the forearm|: the aperture direction
   double confirmation;
   bool usable;
 };
@@ -170,6 +182,11 @@ int main(int argc, char** argv) {
         }
         images[c] = buffers[c].view();
       }
+      for (int c = 0; c < rig.camera_count && !options.cameras.empty(); ++c) {
+        if (std::find(options.cameras.begin(), options.cameras.end(), c) == options.cameras.end()) {
+          images[c] = ImageView{};
+        }
+      }
       const Phi truth = phi_of(row.points, info.init);
       for (std::size_t level = 0; level < options.offsets_cm.size(); ++level) {
         const double offset_m = options.offsets_cm[level] * 0.01;
@@ -185,6 +202,8 @@ int main(int argc, char** argv) {
           o.error_cm[0] = 100 * (fitted.p1 - row.points.p1).norm();
           o.error_cm[1] = 100 * (fitted.p2 - row.points.p2).norm();
           o.error_cm[2] = 100 * (fitted.p3 - row.points.p3).norm();
+          const Vec3 axis = (row.points.p2 - row.points.p1).normalized();
+          o.along_cm = 100 * std::abs(axis.dot(fitted.p2 - row.points.p2));
           o.confirmation = r.confirmation;
           o.usable = r.usable();
           outcomes[level].push_back(o);
@@ -195,21 +214,22 @@ int main(int argc, char** argv) {
                  static_cast<std::size_t>(&dir - &options.dirs[0]) + 1, options.dirs.size());
   }
 
-  std::printf("offset    fits  median error after the fit [cm]   returned  confirmation\n");
-  std::printf("[cm/deg]         p1      p2      p3                 (<%.0f cm)  returned  not\n",
+  std::printf("offset    fits  median error after the fit [cm]   p2 along  returned  confirmation\n");
+  std::printf("[cm/deg]         p1      p2      p3   forearm [cm]   (<%.0f cm)  returned  not\n",
               options.converged_cm);
   for (std::size_t level = 0; level < options.offsets_cm.size(); ++level) {
-    std::vector<double> e[3], conf_in, conf_out;
+    std::vector<double> e[3], along, conf_in, conf_out;
     for (const Outcome& o : outcomes[level]) {
       for (int p = 0; p < 3; ++p) e[p].push_back(o.error_cm[p]);
+      along.push_back(o.along_cm);
       const bool returned = o.usable && std::max({o.error_cm[0], o.error_cm[1], o.error_cm[2]}) <
                                             options.converged_cm;
       (returned ? conf_in : conf_out).push_back(o.confirmation);
     }
     const std::size_t n = outcomes[level].size();
-    std::printf("%4.1f/%-4.1f %5zu  %6.2f  %6.2f  %6.2f   %16.0f %%   %6.2f  %6.2f\n",
+    std::printf("%4.1f/%-4.1f %5zu  %6.2f  %6.2f  %6.2f   %8.2f   %7.0f %%   %6.2f  %6.2f\n",
                 options.offsets_cm[level], options.offsets_cm[level] * options.degrees_per_cm, n,
-                median(e[0]), median(e[1]), median(e[2]),
+                median(e[0]), median(e[1]), median(e[2]), median(along),
                 n ? 100.0 * conf_in.size() / n : 0.0, mean(conf_in), mean(conf_out));
   }
   return 0;
