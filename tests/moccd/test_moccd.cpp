@@ -237,3 +237,49 @@ TEST(MoccdGradient, MatchesCentralDifferencesOfTheFrozenCost) {
     }
   }
 }
+
+// The covariance the fit reports against the spread of its results over noise seeds: the same
+// scene with 40 different sensor-noise draws, each fitted from the truth, compared along each
+// principal direction of the reported covariance as the ratio of the empirical variance to the
+// reported one. With 39 degrees of freedom that ratio scatters by about +-45 % (95 %) around its
+// true value. A safety system must not get a covariance that is too small: no direction may be
+// overconfident by more than a factor 2 in variance. Measured: ratios 0.09 to 1.25, i.e. the
+// report is up to about 3 times too wide in standard deviation along a few directions, never
+// too narrow.
+TEST(MoccdFit, CovarianceMatchesTheSpreadOverNoiseSeeds) {
+  constexpr int kSeeds = 40;
+  Phi results[kSeeds];
+  PhiCov reported = PhiCov::Zero();
+  const Rig rig = make_test_rig(3);
+  const PersonDimensions person = test_person();
+  const Phi truth = test_phi();
+  Moccd moccd;
+  Message error;
+  CHECK_TRUE(ok(moccd.configure(MoccdParams{}, person, error)));
+  for (int s = 0; s < kSeeds; ++s) {
+    ViewStyle style;
+    style.noise_sigma = 8;
+    style.seed = 100 + s;
+    SyntheticViews views;
+    render_silhouettes(rig, person, truth, style, views);
+    const MoccdResult& r = moccd.fit(rig, views.views, truth, test_prior_cov());
+    CHECK_TRUE(r.usable());
+    results[s] = r.mean;
+    reported += r.cov / kSeeds;
+  }
+  Phi mean = Phi::Zero();
+  for (const Phi& r : results) mean += r / kSeeds;
+  PhiCov spread = PhiCov::Zero();
+  for (const Phi& r : results) spread += (r - mean) * (r - mean).transpose() / (kSeeds - 1);
+  // Principal directions of the reported covariance; the ratio of spread to report along each.
+  Eigen::SelfAdjointEigenSolver<PhiCov> eig(reported);
+  for (int i = 0; i < kPhiDim; ++i) {
+    const Phi v = eig.eigenvectors().col(i);
+    const double ratio = v.dot(spread * v) / eig.eigenvalues()(i);
+    if (!(ratio < 2.0 && ratio > 1.0 / 16)) {
+      FAIL(StringFromFormat("direction %d: reported sd %.3g, spread sd %.3g, variance ratio %.2f", i,
+                            std::sqrt(eig.eigenvalues()(i)), std::sqrt(v.dot(spread * v)), ratio)
+               .asCharString());
+    }
+  }
+}
