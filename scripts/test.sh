@@ -19,17 +19,7 @@ for preset in "${presets[@]}"; do
   cmake --build --preset "$preset" -j "$jobs"
   echo "=== ${preset}: test"
   log=$(mktemp)
-  # Known failures, run in the host preset only until fixed (see the note on issue 9):
-  # - moccd_test_daemon.DaemonPipeline under ASan: the watchdog-tick count over a replay of fixed
-  #   wall time misses its bound (CHECK(watchdog >= 20)), and ASan reports an alloc-dealloc
-  #   mismatch when the over-aligned Pipeline is deleted under CppUTest's operator new.
-  # - moccd_trackd_end_to_end under ASan: the replay tracked 1 frame before its time ran out.
-  # Under qemu (aarch64) the same timing bounds apply, so the pipeline test is skipped there too.
-  exclude=()
-  case "$preset" in
-    host-debug|aarch64) exclude=(-E 'moccd_test_daemon\.DaemonPipeline|moccd_trackd_end_to_end') ;;
-  esac
-  if ctest --preset "$preset" -j "$jobs" "${exclude[@]}" 2>&1 | tee "$log"; then
+  if ctest --preset "$preset" -j "$jobs" 2>&1 | tee "$log"; then
     result="passed"
   else
     result="FAILED"

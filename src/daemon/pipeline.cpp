@@ -67,6 +67,8 @@ Status Pipeline::start(Message& error) {
   started_ = true;
   last_result_ns_ = monotonic_ns();
   last_arrival_ns_.store(last_result_ns_);
+  tracking_turn_ns_.store(last_result_ns_);
+  output_turn_ns_.store(last_result_ns_);
   worker_count_ = config_.parallel_instances ? tracker_.instance_count() - 1 : 0;
   for (int i = 0; i < worker_count_; ++i) workers_[i] = std::thread(&Pipeline::worker_loop, this, i + 1);
   output_thread_ = std::thread(&Pipeline::output_loop, this);
@@ -107,6 +109,9 @@ void Pipeline::capture_loop() {
     // the latency measured from acquisition is the pipeline's and not a wait in the ring.
     if (lockstep && frames_captured_.load(std::memory_order_acquire) !=
                         frames_tracked_.load(std::memory_order_acquire)) {
+      // The source is not asked while the tracker works, so its silence says nothing about the
+      // cameras: a slow tracker is a tracking stall, not a camera lost.
+      last_arrival_ns_.store(monotonic_ns(), std::memory_order_release);
       space_signal_.wait(kPollMs);
       continue;
     }
@@ -207,7 +212,7 @@ void Pipeline::track(const hal::FrameSet& set, std::uint64_t acquired_ns, PoseIt
 void Pipeline::tracking_loop() {
   PoseItem item;
   for (;;) {
-    tracking_beat_.fetch_add(1, std::memory_order_relaxed);
+    tracking_turn_ns_.store(monotonic_ns(), std::memory_order_relaxed);
     FrameItem frame;
     if (!frames_.pop(frame)) {
       frames_signal_.wait(kPollMs);
@@ -259,7 +264,7 @@ void Pipeline::send_alert(StreamAlert alert, std::uint64_t now_ns) {
 void Pipeline::output_loop() {
   PoseItem item;
   for (;;) {
-    output_beat_.fetch_add(1, std::memory_order_relaxed);
+    output_turn_ns_.store(monotonic_ns(), std::memory_order_relaxed);
     if (poses_.pop(item)) {
       if (item.end) break;
       last_frame_index_ = item.pose.frame_index;
@@ -278,8 +283,9 @@ void Pipeline::output_loop() {
     } else if (now - last_result_ns_ > stall_ns_ && now - last_alert_ns_ > stall_ns_) {
       // No result for too long: repeated every stall period while it lasts. No frames arriving
       // either means the cameras are gone; frames arriving without results, the tracker is stuck.
+      // Compared as arrival + stall < now: the capture thread may have stored a time after `now`.
       const std::uint64_t arrival = last_arrival_ns_.load(std::memory_order_acquire);
-      send_alert(now - arrival > stall_ns_ ? StreamAlert::kCameraLost : StreamAlert::kTrackingStalled, now);
+      send_alert(arrival + stall_ns_ < now ? StreamAlert::kCameraLost : StreamAlert::kTrackingStalled, now);
     }
   }
   send_alert(StreamAlert::kShutdown, monotonic_ns());
@@ -287,13 +293,13 @@ void Pipeline::output_loop() {
   finished_.notify();
 }
 
-bool Pipeline::alive() {
-  const std::uint64_t t = tracking_beat_.load(std::memory_order_relaxed);
-  const std::uint64_t o = output_beat_.load(std::memory_order_relaxed);
-  const bool progressed = t != seen_tracking_beat_ && o != seen_output_beat_;
-  seen_tracking_beat_ = t;
-  seen_output_beat_ = o;
-  return progressed;
+bool Pipeline::alive() const {
+  // An idle thread turns every kPollMs, so that much comes on top of the stall timeout.
+  const std::uint64_t limit = stall_ns_ + static_cast<std::uint64_t>(kPollMs) * 1000000ull;
+  const std::uint64_t now = monotonic_ns();
+  // Compared as turn + limit > now: a turn stored after `now` was read is recent, not a wrap.
+  return tracking_turn_ns_.load(std::memory_order_relaxed) + limit > now &&
+         output_turn_ns_.load(std::memory_order_relaxed) + limit > now;
 }
 
 PipelineSnapshot Pipeline::snapshot() const {

@@ -79,9 +79,10 @@ class Pipeline {
 
   PipelineSnapshot snapshot() const;
 
-  // True when the tracking and output threads have both made progress since the previous call:
-  // the condition for a watchdog keep-alive.
-  bool alive();
+  // True when the tracking and output threads have both turned (looked for work or finished an
+  // item) within the stall timeout: the condition for a watchdog keep-alive. A frame that takes
+  // long on a slow machine is no hang; a thread stuck longer than the stall timeout is.
+  bool alive() const;
 
   // One status line: frames, drops, state, latency.
   void format_status(char* out, std::size_t size) const;
@@ -138,9 +139,8 @@ class Pipeline {
   std::atomic<bool> tracking_done_{false};
   std::atomic<bool> finished_flag_{false};
   std::atomic<bool> camera_alert_{false};
-  std::atomic<std::uint64_t> last_arrival_ns_{0};
-  std::atomic<std::uint64_t> tracking_beat_{0}, output_beat_{0};
-  std::uint64_t seen_tracking_beat_ = 0, seen_output_beat_ = 0;
+  std::atomic<std::uint64_t> last_arrival_ns_{0};  // last set delivered, or a lockstep wait
+  std::atomic<std::uint64_t> tracking_turn_ns_{0}, output_turn_ns_{0};  // last turn, monotonic
 
   // Counters (see PipelineSnapshot).
   std::atomic<std::uint64_t> frames_captured_{0}, frames_dropped_{0}, frames_tracked_{0},

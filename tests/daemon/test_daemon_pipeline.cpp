@@ -146,7 +146,9 @@ struct Fixture {
   std::string dir;
   std::unique_ptr<DaemonConfig> config{new DaemonConfig};
   std::unique_ptr<hal::FileCapture> source;
-  std::unique_ptr<Pipeline> pipeline{new Pipeline};
+  // make_unique's new, not the one CppUTest's leak macros rewrite (malloc based): the Pipeline is
+  // over-aligned and needs the aligned operator new that its delete pairs with.
+  std::unique_ptr<Pipeline> pipeline = std::make_unique<Pipeline>();
   Controller controller;
   Message error;
 
@@ -279,24 +281,46 @@ TEST(DaemonPipeline, EveryFrameInOrderAndNoHeapInTheSteadyState) {
 
 TEST(DaemonPipeline, ServiceLoopKeepsTheWatchdogFedAndStopsOnRequest) {
   Fixture fx;
+  // No frame of this replay is a stall, however slow the machine (sanitizers, emulator): the test
+  // is about keep-alives while frames flow. Stalls have their own test.
+  fx.config->stall_timeout_ms = 60000;
   fx.init("service", Pacing::kRecordedRate, false);
   NotifyListener listener("service");
-  setenv("WATCHDOG_USEC", "100000", 1);  // 100 ms: a keep-alive every 50 ms
+  constexpr std::uint64_t kWatchdogUs = 100000;  // 100 ms: a keep-alive due every 50 ms
+  constexpr std::uint64_t kStatusMs = 200;
+  setenv("WATCHDOG_USEC", std::to_string(kWatchdogUs).c_str(), 1);
   SystemdNotifier notifier;
   notifier.init();
   CHECK_TEXT(ok(fx.pipeline->start(fx.error)), fx.error.c_str());
   notifier.ready();
   FILE* log = std::fopen("/dev/null", "w");
-  // 40 frames at 25 fps: 1.6 s of replay, the service loop ticks every 50 ms.
-  run_service(*fx.pipeline, notifier, -1, 200, log);
+  // 40 frames at 25 fps: about 1.6 s of replay, to its end (a slow machine drops frames, as a
+  // busy tracker does with cameras, but the sequence's time is the same).
+  const std::uint64_t begin = monotonic_ns();
+  run_service(*fx.pipeline, notifier, -1, static_cast<int>(kStatusMs), log);
+  const std::uint64_t run_us = (monotonic_ns() - begin) / 1000;
   std::fclose(log);
   listener.stop();
   unsetenv("WATCHDOG_USEC");
   LONGS_EQUAL(1, listener.ready.load());
   LONGS_EQUAL(1, listener.stopping.load());
-  CHECK(listener.status.load() >= 4);     // every 200 ms over about 1.6 s
-  CHECK(listener.watchdog.load() >= 20);  // every 50 ms over about 1.6 s
+  // systemd's contract: at least one keep-alive per WATCHDOG_USEC for as long as the service ran
+  // (the loop sends one every half interval, so this allows for scheduling delays).
+  CHECK(run_us >= 1500000);
+  CHECK_TEXT(static_cast<std::uint64_t>(listener.watchdog.load()) >= run_us / kWatchdogUs,
+             ("keep-alives " + std::to_string(listener.watchdog.load()) + " in " +
+              std::to_string(run_us / 1000) + " ms").c_str());
+  // A status line every 200 ms; at least one per 400 ms.
+  CHECK(static_cast<std::uint64_t>(listener.status.load()) >= run_us / (2 * kStatusMs * 1000));
+  // The replay ran to its end: every set was captured and either tracked and published or dropped
+  // while the tracker was busy; the stream ends with the shutdown datagram.
+  const PipelineSnapshot s = fx.pipeline->snapshot();
+  UNSIGNED_LONGLONGS_EQUAL(kFrames, s.frames_captured);
+  UNSIGNED_LONGLONGS_EQUAL(s.frames_captured, s.frames_tracked + s.frames_dropped);
+  UNSIGNED_LONGLONGS_EQUAL(s.frames_tracked, s.poses_published);
+  CHECK(s.frames_tracked > 0);
   fx.controller.drain();
+  UNSIGNED_LONGLONGS_EQUAL(s.sequence, fx.controller.accepted);
   UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
   CHECK(fx.controller.frames_in_order > 0);
 }

@@ -69,6 +69,18 @@ wait_for_file() {
   return 1
 }
 
+# How long a replay may take before the test gives up: a safety net against a hang, not a speed
+# bound. Sanitizer and emulator builds track a frame in up to a second or more, and a replay runs
+# to its end however long that takes. CTest's timeout for these scripts is above it.
+replay_timeout=${MOCCD_E2E_REPLAY_TIMEOUT:-600}
+
+# wait_for_line FILE PATTERN SECONDS: waits until a line of FILE matches the extended regex PATTERN.
+wait_for_line() {
+  local i
+  for ((i = 0; i < $3 * 20; i++)); do grep -Eq "$2" "$1" 2> /dev/null && return 0; sleep 0.05; done
+  return 1
+}
+
 # wait_pid PID SECONDS: waits for the process to end, fails the test if it does not in time.
 wait_pid() {
   local i

@@ -18,7 +18,7 @@ start_receiver() {  # start_receiver NAME [options]: sets recv_pid and port
   local name="$1"
   shift
   rm -f "$work/$name.port"
-  "$recv" --key "$work/key" --port 0 --port-file "$work/$name.port" --idle-ms 30000 "$@" \
+  "$recv" --key "$work/key" --port 0 --port-file "$work/$name.port" --idle-ms $((replay_timeout * 1000)) "$@" \
     > "$work/$name.out" 2> "$work/$name.log" &
   recv_pid=$!
   pids+=("$recv_pid")
@@ -31,7 +31,7 @@ start_receiver replay --until-shutdown --quiet --csv "$work/replay.csv" --raw "$
 "$trackd" --replay "$work/seq" --key "$work/key" --destination "127.0.0.1:$port" 2> "$work/trackd.log" &
 trackd_pid=$!
 pids+=("$trackd_pid")
-wait_pid "$trackd_pid" 120 || { cat "$work/trackd.log" >&2; fail "moccd-trackd --replay exited non-zero"; }
+wait_pid "$trackd_pid" "$replay_timeout" || { cat "$work/trackd.log" >&2; fail "moccd-trackd --replay exited non-zero"; }
 wait_pid "$recv_pid" 10 || fail "moccd-recv exited non-zero"
 cat "$work/trackd.log"
 cat "$work/replay.log"
@@ -113,13 +113,20 @@ start_receiver term --until-shutdown --quiet --csv "$work/term.csv"
   --destination "127.0.0.1:$port" 2> "$work/term_trackd.log" &
 trackd_pid=$!
 pids+=("$trackd_pid")
+# Timed from readiness, and stopped only once frames flow, so that a slow build's long init and
+# first frames count for nothing.
+wait_for_line "$work/term_trackd.log" "moccd-trackd: running:" "$replay_timeout" || fail "the looping daemon did not start"
 sleep 1.5
+wait_for_line "$work/term_trackd.log" "moccd-trackd: frames=.* tracked=[1-9]" "$replay_timeout" \
+  || fail "the looping daemon tracked no frame"
 kill -0 "$trackd_pid" || fail "the looping daemon ended by itself"
+status_lines=$(grep -c 'moccd-trackd: frames=' "$work/term_trackd.log")
 kill -TERM "$trackd_pid"
-wait_pid "$trackd_pid" 5 || fail "the daemon did not exit with 0 after SIGTERM"
-wait_pid "$recv_pid" 5
+# It finishes the frame in hand first: that may take a second in a sanitizer build.
+wait_pid "$trackd_pid" 60 || fail "the daemon did not exit with 0 after SIGTERM"
+wait_pid "$recv_pid" 10
 grep -q "Terminated: stopping" "$work/term_trackd.log" || fail "no stop message"
-[ "$(grep -c 'moccd-trackd: frames=' "$work/term_trackd.log")" -ge 3 ] || fail "fewer than 3 status lines in 1.5 s at 200 ms"
+[ "$status_lines" -ge 3 ] || fail "$status_lines status lines in the 1.5 s after readiness at 200 ms, not 3 or more"
 tail -n 1 "$work/term.csv" | grep -q ",lost,0,shutdown," || fail "last datagram is not shutdown/lost"
 [ "$(summary_field "$work/term.log" gaps)" = 0 ] || fail "gaps after SIGTERM"
 
@@ -136,7 +143,7 @@ start_receiver dies --until-shutdown --quiet --csv "$work/dies.csv"
   --destination "127.0.0.1:$port" 2> "$work/dies_trackd.log" &
 trackd_pid=$!
 pids+=("$trackd_pid")
-wait_pid "$trackd_pid" 120 || fail "daemon failed with a dead camera"
+wait_pid "$trackd_pid" "$replay_timeout" || fail "daemon failed with a dead camera"
 wait_pid "$recv_pid" 5
 # The alert follows the last frame with camera 1 within one datagram or two.
 alert_row=$(awk -F, '$8 == "camera_lost" { print NR - 1; exit }' "$work/dies.csv")

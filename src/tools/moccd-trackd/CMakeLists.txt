@@ -12,7 +12,8 @@ if(MOCCD_BUILD_TESTS AND TARGET moccd-recv)
   if(NOT CMAKE_CROSSCOMPILING)
     add_test(NAME moccd_trackd_end_to_end
              COMMAND bash ${e2e}/host_end_to_end.sh $<TARGET_FILE:moccd-trackd> $<TARGET_FILE:moccd-recv>)
-    set_tests_properties(moccd_trackd_end_to_end PROPERTIES TIMEOUT 300)
+    # A safety net above the scripts' own (tests/daemon_e2e/common.sh: replay_timeout), not a speed bound.
+    set_tests_properties(moccd_trackd_end_to_end PROPERTIES TIMEOUT 1800)
   elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
     add_test(NAME moccd_trackd_flash_rootfs
              COMMAND bash ${e2e}/flash_rootfs.sh ${PROJECT_BINARY_DIR} ${CMAKE_CROSSCOMPILING_EMULATOR})
