@@ -23,6 +23,8 @@
 #include "render/sequence_renderer.hpp"
 
 #include <CppUTest/TestHarness.h>
+#include <CppUTest/MemoryLeakDetector.h>
+#include <CppUTest/MemoryLeakWarningPlugin.h>
 
 using moccd::GroundTruthRow;
 using moccd::Rig;
@@ -81,8 +83,10 @@ SequenceSpec small_spec(HandConfiguration configuration, MotionKind motion, int 
   return spec;
 }
 
-// The renderer's first use of OpenCV and yaml-cpp keeps static tables; rendered once before the
-// tests so that CppUTest's per-test leak detector does not report them.
+// The renderer's first use of OpenCV and yaml-cpp keeps static tables; rendered once in the first
+// test's setup, whose allocations are then excused from CppUTest's per-test leak check. Not at
+// static initialisation: every run of the binary would render, the build's listing of the groups
+// (-lg) too, which takes minutes in the sanitizer build.
 struct Rendered {
   std::string dir;
   bool ok = false;
@@ -117,7 +121,11 @@ bool warm_up_yaml(const std::string& dir) {
   std::string error;
   return moccd::ok(moccd::load_sequence(dir, info, rig, error)) && moccd::ok(moccd::load_ground_truth(dir, truth, error));
 }
-const bool kWarm = fist_sequence().ok && pointing_sequence().ok && cup_sequence().ok && warm_up_yaml(cup_sequence().dir);
+bool warm_up() {
+  static const bool warm =
+      fist_sequence().ok && pointing_sequence().ok && cup_sequence().ok && warm_up_yaml(cup_sequence().dir);
+  return warm;
+}
 
 struct Loaded {
   SequenceInfo info;
@@ -180,7 +188,16 @@ int check_truth_on_limb(const std::string& dir, const Vec3& offset, int* checked
 }  // namespace
 
 TEST_GROUP(Renderer) {
-  void setup() override { CHECK_TRUE(kWarm); }
+  void setup() override {
+    static bool first = true;
+    if (first) {
+      first = false;
+      warm_up();
+      // What the warm-up keeps lives until exit: not a leak of the test that happens to run first.
+      MemoryLeakWarningPlugin::getGlobalDetector()->markCheckingPeriodLeaksAsNonCheckingPeriod();
+    }
+    CHECK_TRUE(warm_up());
+  }
 };
 
 TEST(Renderer, GroundTruthReprojectsOntoTheRenderedLimbInEveryView) {
