@@ -240,15 +240,19 @@ def main():
             w(f"| near-linear speedup of the instances on 2 cores ({filters} instances) | "
               f"{fmt_spread(par[filters], lambda x: f'{x:.2f}x')} (wall time, 2 threads against 1; "
               f"{filters} equal jobs on 2 threads can reach at most {ideal:.1f}x) | "
-              f"{'yes' if s[0] >= 0.85 * ideal else 'no'} (see the note on load below) |")
+              f"{'yes' if s[0] >= 0.85 * ideal else 'no'} (see the control below) |")
     w(f"| working memory reported, frame pool separate | see [Working memory](#working-memory) | yes |")
     w("| float against double, speed and accuracy | not measured: `Real` is double throughout the core, which "
       "this work did not change | no |")
     w("| the accuracy/speed curve of K, window, iterations | the time curves are below; accuracy only as the "
       "share of frames in state tracking on this one sequence, not the evaluation's error figures | partly |")
     w("")
+    m1 = bench.seconds("BM_MachineTwoJobs/1/real_time", "real")
+    m2 = bench.seconds("BM_MachineTwoJobs/2/real_time", "real")
+    control = (f" Two jobs of pure arithmetic gained {statistics.median([a / b for a, b in zip(m1, m2)]):.2f}x "
+               "from two threads in the same run (the control, `BM_MachineTwoJobs`)." if m1 and m2 else "")
     w("Note on the parallel figure: the two cores are shared; with other processes runnable (see the load "
-      "average), the second thread often waits for a core, so the speedup measured here is a lower bound.")
+      "average), the second thread waits for a core, so the speedup measured here is a lower bound." + control)
     w("")
 
     # --- Tables of every benchmark ---
@@ -339,6 +343,10 @@ def main():
             a, b, r2, worst = linear_fit(xs, ys)
             w(f"Linear fit: {fmt_time(a)} + {b * 1e9:.2f} ns x pixels, R^2 = {r2:.4f}, largest residual "
               f"{100 * worst:.1f} % of the time. {'Linear.' if r2 > 0.99 else 'Not linear within 1 % of variance.'}")
+            if r2 <= 0.99 and ys[-1] / xs[-1] < ys[0] / xs[0]:
+                w("The time a pixel falls as the series grows: a growing share of the window pixels is "
+                  "skipped (outside the image, or beyond the limb's far side: "
+                  "`MoccdParams::inner_reach_of_width`), and a skipped pixel costs less than a used one.")
             w("")
 
     w("### Tracker frames (three filters, default settings otherwise)")
@@ -368,14 +376,29 @@ def main():
       "created before the timed loop, taking instances from a shared counter; no heap per frame), then "
       "`conclude()`. Wall time per frame:")
     w("")
-    w("| instances | 1 thread | 2 threads | speedup |")
-    w("|---|---|---|---|")
+    w("| instances | 1 thread | 2 threads | speedup | CPU of the calling thread, 1 thread | the same, 2 threads |")
+    w("|---|---|---|---|---|---|")
     for filters in (3, 2):
         one = bench.seconds(f"BM_TrackerParallel/{filters}/1/real_time", "real", "frames")
         two = bench.seconds(f"BM_TrackerParallel/{filters}/2/real_time", "real", "frames")
+        one_cpu = bench.seconds(f"BM_TrackerParallel/{filters}/1/real_time", "cpu", "frames")
+        two_cpu = bench.seconds(f"BM_TrackerParallel/{filters}/2/real_time", "cpu", "frames")
         if one and two:
             w(f"| {filters} | {fmt_spread(one)} | {fmt_spread(two)} | "
-              f"{fmt_spread(par[filters], lambda x: f'{x:.2f}x')} |")
+              f"{fmt_spread(par[filters], lambda x: f'{x:.2f}x')} | {fmt_spread(one_cpu)} | {fmt_spread(two_cpu)} |")
+    w("")
+    m1 = bench.seconds("BM_MachineTwoJobs/1/real_time", "real")
+    m2 = bench.seconds("BM_MachineTwoJobs/2/real_time", "real")
+    if m1 and m2:
+        w(f"Control, two jobs of pure arithmetic that share nothing (`BM_MachineTwoJobs`): "
+          f"{fmt_spread(m1)} on one thread, {fmt_spread(m2)} on two, a speedup of "
+          f"{fmt_spread([a / b for a, b in zip(m1, m2)], lambda x: f'{x:.2f}x')} (2.0x on two free cores). "
+          "This is what the machine gave two threads during the run; the instances' speedup can only be "
+          "judged against it.")
+        w("")
+    w("The calling thread's CPU time shows how the work was split: when it falls with two threads while "
+      "the wall time does not, the worker did its share but did not get the second core for it (other "
+      "processes held it; see the load average), and the speedup says nothing about the code.")
     w("")
 
     # --- Long run ---

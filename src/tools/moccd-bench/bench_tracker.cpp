@@ -10,13 +10,23 @@
 #include <memory>
 
 #include "bench_inputs.hpp"
-#include "instance_worker.hpp"
+#include "parallel_jobs.hpp"
 
 namespace moccd {
 namespace bench {
 namespace {
 
-void track_sequence(benchmark::State& state, const TrackerConfig& config, InstanceWorker* worker) {
+// What the parallel jobs of one frame need: instance i of tracker measures images.
+struct FrameJobs {
+  Tracker* tracker;
+  const ImageView* images;
+  static void measure(void* context, int instance) {
+    const FrameJobs* f = static_cast<const FrameJobs*>(context);
+    f->tracker->measure(instance, f->images);
+  }
+};
+
+void track_sequence(benchmark::State& state, const TrackerConfig& config, ParallelJobs* worker) {
   const Inputs& in = inputs();
   auto tracker = std::make_unique<Tracker>();
   Message error;
@@ -35,7 +45,8 @@ void track_sequence(benchmark::State& state, const TrackerConfig& config, Instan
         tracker->step(frame.index, frame.timestamp_ns, frame.images, out);
       } else {
         tracker->predict(frame.timestamp_ns);
-        worker->measure_all(*tracker, frame.images);
+        FrameJobs jobs{tracker.get(), frame.images};
+        worker->run(tracker->instance_count(), &FrameJobs::measure, &jobs);
         tracker->conclude(frame.index, frame.timestamp_ns, frame.images, out);
       }
       for (int i = 0; i < tracker->instance_count(); ++i) {
@@ -89,8 +100,8 @@ BENCHMARK(BM_TrackerFrameCameras)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMill
 // three phases as two, without the worker.
 void BM_TrackerParallel(benchmark::State& state) {
   const TrackerConfig config = tracker_config(static_cast<int>(state.range(0)));
-  std::unique_ptr<InstanceWorker> worker;
-  if (state.range(1) == 2) worker = std::make_unique<InstanceWorker>();
+  std::unique_ptr<ParallelJobs> worker;
+  if (state.range(1) == 2) worker = std::make_unique<ParallelJobs>();
   if (worker) {
     track_sequence(state, config, worker.get());
   } else {
@@ -105,6 +116,29 @@ BENCHMARK(BM_TrackerParallel)
     ->Args({2, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// The control for the figure above: what two threads gain on this machine at this moment for work
+// that shares nothing (a few ms of arithmetic a job, two jobs an iteration, 1 or 2 threads).
+void spin(void*, int) {
+  double x = 0;
+  for (int i = 0; i < 4000000; ++i) x += i * 1e-9;  // a serial chain of additions
+  benchmark::DoNotOptimize(x);
+}
+
+void BM_MachineTwoJobs(benchmark::State& state) {
+  std::unique_ptr<ParallelJobs> worker;
+  if (state.range(0) == 2) worker = std::make_unique<ParallelJobs>();
+  for (auto _ : state) {
+    if (worker) {
+      worker->run(2, &spin, nullptr);
+    } else {
+      spin(nullptr, 0);
+      spin(nullptr, 1);
+    }
+  }
+  state.counters["threads"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_MachineTwoJobs)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace bench

@@ -1,11 +1,11 @@
-#include "instance_worker.hpp"
+#include "parallel_jobs.hpp"
 
 namespace moccd {
 namespace bench {
 
-InstanceWorker::InstanceWorker() : thread_([this] { run(); }) {}
+ParallelJobs::ParallelJobs() : thread_([this] { worker_loop(); }) {}
 
-InstanceWorker::~InstanceWorker() {
+ParallelJobs::~ParallelJobs() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -14,28 +14,27 @@ InstanceWorker::~InstanceWorker() {
   thread_.join();
 }
 
-void InstanceWorker::take_instances() {
-  for (int i = next_.fetch_add(1); i < tracker_->instance_count(); i = next_.fetch_add(1)) {
-    tracker_->measure(i, images_);
-  }
+void ParallelJobs::take_jobs() {
+  for (int i = next_.fetch_add(1); i < count_; i = next_.fetch_add(1)) job_(context_, i);
 }
 
-void InstanceWorker::measure_all(Tracker& tracker, const ImageView images[]) {
+void ParallelJobs::run(int count, Job job, void* context) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    tracker_ = &tracker;
-    images_ = images;
+    job_ = job;
+    context_ = context;
+    count_ = count;
     next_.store(0);
     worker_busy_ = true;
     ++generation_;
   }
   start_.notify_one();
-  take_instances();
+  take_jobs();
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [this] { return !worker_busy_; });
 }
 
-void InstanceWorker::run() {
+void ParallelJobs::worker_loop() {
   unsigned seen = 0;
   for (;;) {
     {
@@ -44,7 +43,7 @@ void InstanceWorker::run() {
       if (stop_) return;
       seen = generation_;
     }
-    take_instances();
+    take_jobs();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       worker_busy_ = false;
