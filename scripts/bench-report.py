@@ -185,14 +185,17 @@ def main():
     # --- Targets ---
     frame3_cpu = bench.seconds("BM_TrackerFrame/3", "cpu", "frames")
     frame3_wall = bench.seconds("BM_TrackerFrame/3", "real", "frames")
-    it1 = bench.runs.get("BM_MoccdFitIterations/1", [])
-    it2 = bench.runs.get("BM_MoccdFitIterations/2", [])
-    marginal = []
-    if it1 and it2:
-        dp = it2[0]["pixels"] - it1[0]["pixels"]
-        for a, b in zip(it1, it2):
-            dt = (b["cpu_time"] * UNIT[b["time_unit"]] - a["cpu_time"] * UNIT[a["time_unit"]])
-            marginal.append(dt / dp)
+    # One more iteration: the slope of CPU time against window pixels over the fits with 1, 2 and 4
+    # iterations. On this shared VM a repetition is sometimes slowed as a whole (neighbours), so the
+    # slope is taken over each benchmark's fastest repetition (the least disturbed) and, for
+    # comparison, over the medians.
+    slopes = {}
+    names = [f"BM_MoccdFitIterations/{n}" for n in (1, 2, 4)]
+    if all(bench.has(n) for n in names):
+        pixels = [bench.counter(n, "pixels") / bench.counter(n, "fits") for n in names]
+        for how, pick in (("fastest", min), ("median", statistics.median)):
+            times = [pick(bench.seconds(n, "cpu", "fits")) for n in names]
+            slopes[how] = linear_fit(pixels, times)[1]
     whole_fit_px = bench.seconds("BM_MoccdFit", "cpu", "pixels")
     par = {}
     for filters in (2, 3):
@@ -216,12 +219,13 @@ def main():
     if med:
         w(f"| median frame time <= 5 ms (aim 2 ms) | {fmt_spread(frame3_cpu)} CPU a frame (wall {fmt_spread(frame3_wall)}) "
           f"| {'yes' if med[0] <= 5e-3 else f'no, {med[0] / 5e-3:.1f} times the target'} |")
-    if marginal:
-        m = spread(marginal)
-        w(f"| <= 10 ns per pixel per iteration inside the MOCCD | {fmt_spread(marginal, fmt_ns)} for one more "
-          f"iteration (fit of 2 minus fit of 1 iteration, over its window pixels); the whole default fit, "
-          f"everything included: {fmt_spread(whole_fit_px, fmt_ns)} a window pixel of an evaluation "
-          f"| {'yes' if m[0] <= 10e-9 else f'no, {m[0] / 10e-9:.1f} times the target'} |")
+    if slopes:
+        m = slopes["fastest"]
+        w(f"| <= 10 ns per pixel per iteration inside the MOCCD | {fmt_ns(m)} a window pixel for one more "
+          f"iteration (slope of the fits with 1, 2 and 4 iterations against their window pixels, fastest "
+          f"repetitions; over the medians {fmt_ns(slopes['median'])}); the whole default fit, everything "
+          f"included: {fmt_spread(whole_fit_px, fmt_ns)} a window pixel of an evaluation "
+          f"| {'yes' if m <= 10e-9 else f'no, {m / 10e-9:.1f} times the target'} |")
     if long_run:
         over = int(long_run.get("wall_frames_over_3x_median", "-1"))
         w(f"| no frame over 3 times the median in a long run | {long_run.get('frames')} frames: "
@@ -281,7 +285,7 @@ def main():
         row("BM_MoccdFit", "one MOCCD fit, default settings", "fits",
             f"{iters:.1f} iterations a fit, {px:.0f} window pixels a fit")
     for n in (1, 2, 4):
-        name = f"BM_MoccdFitIterations/{n}"
+        name = f"BM_MoccdFitIterations/{n}"  # the spread shows the disturbed repetitions
         if bench.has(name):
             fits = bench.counter(name, "fits")
             row(name, f"fit with exactly {n} iteration(s)", "fits",
