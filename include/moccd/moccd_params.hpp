@@ -10,7 +10,8 @@ namespace moccd {
 struct MoccdParams {
   // Sample points along the projected contour of each camera. 48 over a curve of some 600 to 900 px
   // (a forearm and hand at 0.85 to 1.75 m in VGA) is one every 12 to 20 px: dense enough that the
-  // smoothed statistics stay local, sparse enough to keep a fit well under a millisecond.
+  // smoothed statistics stay local. The cost grows linearly with it (docs/performance.md: a fit of
+  // 20 iterations over three cameras takes about 3.4 ms on the build host).
   int samples_per_camera = 48;
 
   // Pixels are sampled along each normal at this spacing (bilinear interpolation).
