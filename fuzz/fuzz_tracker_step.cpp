@@ -1,6 +1,7 @@
 // One tracker step on fuzzed images, from a tracker that is tracking: a small three-camera rig
-// (160x120), the bank of three filters after three frames of the model's own silhouette, then one
-// frame whose images, cameras present, sample range and timestamp come from the input.
+// (160x120), the bank of three filters (16 samples per camera, at most 6 iterations) after three
+// frames of the model's own silhouette, then one frame whose images, cameras present, sample range
+// and timestamp come from the input.
 // Input: byte 0: bits 0-2 the cameras that deliver an image, bit 3 tile the pixel bytes over the
 // images (else they overwrite the silhouette images from the top); bytes 1-2 the images' max_value
 // (little-endian, 0 taken as 255); bytes 3-6 the time since the last frame in microseconds; bit 7
@@ -51,8 +52,13 @@ struct Setup {
 
   Setup() {
     test::render_silhouettes(rig, person, test::test_phi(), test::ViewStyle{}, views);
+    // Fewer contour samples and iterations than the defaults (48, 20): the same code paths at a
+    // fraction of the cost, so that the sanitized build runs more than a few inputs per second.
+    TrackerConfig config;
+    config.moccd.samples_per_camera = 16;
+    config.moccd.max_iterations = 6;
     Message error;
-    if (!ok(tracking.init(TrackerConfig{}, rig, person, test::test_phi(), error))) fuzz::broken(error.c_str());
+    if (!ok(tracking.init(config, rig, person, test::test_phi(), error))) fuzz::broken(error.c_str());
     for (std::uint64_t f = 0; f < next_frame; ++f) {
       TrackOutput out;
       tracking.step(f, f * kFramePeriodNs, views.views, out);

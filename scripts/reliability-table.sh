@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the fault-injection table of docs/reliability.md from a run of the fault tests:
-# builds the host preset's reliability tests, runs the FaultInjection group with
+# builds the host preset's reliability tests, runs the Faults* groups with
 # MOCCD_RELIABILITY_TABLE set (each test records its measured outcome; the binary writes the table
 # at exit) and replaces the lines between the table markers of docs/reliability.md.
 # Usage: scripts/reliability-table.sh
@@ -10,7 +10,7 @@ cmake --preset host > /dev/null
 cmake --build --preset host -j 2 --target moccd_test_reliability
 table=$(mktemp)
 trap 'rm -f "$table"' EXIT
-MOCCD_RELIABILITY_TABLE="$table" build/host/tests/moccd_test_reliability -sg FaultInjection
+MOCCD_RELIABILITY_TABLE="$table" build/host/tests/moccd_test_reliability -g Faults
 python3 - "$table" docs/reliability.md <<'PY'
 import sys
 table = open(sys.argv[1]).read()

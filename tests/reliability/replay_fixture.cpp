@@ -80,7 +80,11 @@ const ReplayFolder& folder() {
   static const ReplayFolder instance;
   return instance;
 }
+#ifndef MOCCD_SANITIZE
 const bool kFolderMadeBeforeTests = !folder().dir().empty();
+#else
+const bool kFolderMadeBeforeTests = false;  // the replay tests are not built (see the header)
+#endif
 
 }  // namespace
 
@@ -103,6 +107,17 @@ Phi replay_init() {
   init[kR1] = 0.05;
   init[kR4] = 0.045;
   return init;
+}
+
+bool light_tracker() { return std::getenv("MOCCD_RELIABILITY_LIGHT") != nullptr; }
+
+TrackerConfig replay_config() {
+  TrackerConfig config;
+  if (light_tracker()) {
+    config.moccd.samples_per_camera = 16;
+    config.moccd.max_iterations = 6;
+  }
+  return config;
 }
 
 const std::string& replay_dir() {

@@ -51,6 +51,13 @@ struct ReplayRun {
   FrameRecord records[kReplayFrames];
 };
 
+// The tracker configuration of the replays: the defaults, or with MOCCD_RELIABILITY_LIGHT set 16
+// contour samples per camera and at most 6 iterations (a third of the work; light_tracker() says
+// which). Sanitizer builds do not run the replays at all: rendering them alone takes over ten
+// minutes there (see docs/reliability.md).
+bool light_tracker();
+TrackerConfig replay_config();
+
 // Replays replay_dir() with `faults` through FileCapture into a Tracker with `config`. A camera
 // whose image repeats its previous one is left out (hal::FrozenFrameDetector) unless
 // detect_frozen is false or the environment has MOCCD_RELIABILITY_NO_FREEZE_DETECTOR set.

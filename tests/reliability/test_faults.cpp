@@ -13,14 +13,20 @@
 
 #include <CppUTest/TestHarness.h>
 
+// The replays are too slow to render and track in sanitizer builds (over ten minutes for the
+// rendering alone); the fault paths run under the sanitizers in the fuzz targets and file HAL tests.
+#ifndef MOCCD_SANITIZE
+
 using namespace moccd;
 using namespace moccd::test;
 
 namespace {
 
 // A pose off by more than this is wrong: five times what this scene gives while tracking, and well
-// inside the 12 cm of the safety figure (issue 11).
-constexpr double kWrongPose = 0.05;
+// inside the 12 cm of the safety figure (issue 11). The light tracker (MOCCD_RELIABILITY_LIGHT) is
+// held to the safety figure itself: with a third of the samples it is less accurate under striped
+// images (docs/reliability.md, findings).
+double wrong_pose() { return light_tracker() ? 0.12 : 0.05; }
 constexpr int kFirst = 10;  // the fault window of most cases: frames 10..15
 constexpr int kLast = 15;
 
@@ -72,7 +78,7 @@ void run_case(const FaultCase& c) {
   event.probability = c.probability;
   CHECK_TRUE(plan.add(event));
   static ReplayRun run;  // 32 records with their poses: kept off the stack
-  run_replay(plan, TrackerConfig{}, run);
+  run_replay(plan, replay_config(), run);
   CHECK_TEXT(ok(run.start), status_name(run.start));
   LONGS_EQUAL(kReplayFrames, run.frames);
 
@@ -102,7 +108,7 @@ void run_case(const FaultCase& c) {
     if (r.state == TrackState::kTracking) LONGS_EQUAL(3, r.present);
     if (r.pose_valid) {
       if (r.error > o.max_valid_error) o.max_valid_error = r.error;
-      if (r.error > kWrongPose) ++o.wrong_valid;
+      if (r.error > wrong_pose()) ++o.wrong_valid;
     }
     const bool in_window = f >= c.first && f <= last;
     // A camera stamped apart from the others: the set reports the skew (what a pairing stage
@@ -120,7 +126,7 @@ void run_case(const FaultCase& c) {
   }
   record_outcome(o);
 
-  LONGS_EQUAL_TEXT(0, o.wrong_valid, "poses reported valid that are more than 5 cm off");
+  LONGS_EQUAL_TEXT(0, o.wrong_valid, "poses reported valid that are off (5 cm; light tracker 12 cm)");
   switch (c.expect) {
     case Expect::kTrackOn:
       LONGS_EQUAL_TEXT(o.window_frames, o.valid_in_window, "a valid pose in every frame of the fault");
@@ -162,88 +168,97 @@ void run_case(const FaultCase& c) {
 
 }  // namespace
 
-TEST_GROUP(FaultInjection) {
+// Three groups, so that CTest runs them in parallel (each is one process).
+TEST_GROUP(FaultsCameraLoss) {
+  void teardown() override { std::feclearexcept(FE_UNDERFLOW); }
+};
+TEST_GROUP(FaultsCorruptImages) {
+  void teardown() override { std::feclearexcept(FE_UNDERFLOW); }
+};
+TEST_GROUP(FaultsTimingAndFreeze) {
   void teardown() override { std::feclearexcept(FE_UNDERFLOW); }
 };
 
 using hal::FaultKind;
 
-TEST(FaultInjection, DroppedFramesOfEveryCamera) {
+TEST(FaultsCameraLoss, DroppedFramesOfEveryCamera) {
   run_case({0, "drop_all", "every camera's frames dropped", FaultKind::kDrop, -1, kFirst, kLast, 0, 1.0,
             Expect::kLose, 0, 3});
 }
 
-TEST(FaultInjection, HalfTheFramesOfOneCameraDropped) {
+TEST(FaultsCameraLoss, HalfTheFramesOfOneCameraDropped) {
   run_case({1, "drop_one_half", "camera 0 drops half its frames", FaultKind::kDrop, 0, kFirst, kLast, 0, 0.5,
             Expect::kDegradeWhereMissing, 0, 0});
 }
 
-TEST(FaultInjection, OneCameraMissingForAWhile) {
+TEST(FaultsCameraLoss, OneCameraMissingForAWhile) {
   run_case({2, "missing_one", "camera 1 missing", FaultKind::kMissing, 1, kFirst, kLast, 0, 1.0,
             Expect::kDegrade, 0, 2});
 }
 
-TEST(FaultInjection, OneCameraNeverReturns) {
+TEST(FaultsCameraLoss, OneCameraNeverReturns) {
   run_case({3, "missing_one_forever", "camera 2 gone for good", FaultKind::kMissing, 2, kFirst, -1, 0, 1.0,
             Expect::kDegrade, 0, 0});
 }
 
-TEST(FaultInjection, EveryCameraNeverReturns) {
+TEST(FaultsCameraLoss, EveryCameraNeverReturns) {
   run_case({4, "missing_all_forever", "every camera gone for good", FaultKind::kMissing, -1, kFirst, -1, 0,
             1.0, Expect::kLose, 0, 0});
 }
 
-TEST(FaultInjection, AllBlack) {
+TEST(FaultsCorruptImages, AllBlack) {
   run_case({5, "black_all", "every image all black", FaultKind::kBlack, -1, kFirst, kLast, 0, 1.0,
             Expect::kLose, 0, 3});
 }
 
-TEST(FaultInjection, OneCameraBlack) {
+TEST(FaultsCorruptImages, OneCameraBlack) {
   run_case({6, "black_one", "camera 0 all black", FaultKind::kBlack, 0, kFirst, kLast, 0, 1.0,
             Expect::kDegradeOrLose, 1, 3});
 }
 
-TEST(FaultInjection, AllSaturated) {
+TEST(FaultsCorruptImages, AllSaturated) {
   run_case({7, "saturated_all", "every image saturated", FaultKind::kSaturated, -1, kFirst, kLast, 0, 1.0,
             Expect::kLose, 0, 3});
 }
 
-TEST(FaultInjection, OneCameraSaturated) {
+TEST(FaultsCorruptImages, OneCameraSaturated) {
   run_case({8, "saturated_one", "camera 1 saturated", FaultKind::kSaturated, 1, kFirst, kLast, 0, 1.0,
             Expect::kDegradeOrLose, 1, 3});
 }
 
-TEST(FaultInjection, AllNoise) {
+TEST(FaultsCorruptImages, AllNoise) {
   run_case({9, "noise_all", "every image uniform noise", FaultKind::kNoise, -1, kFirst, kLast, 0, 1.0,
             Expect::kLose, 0, 3});
 }
 
-TEST(FaultInjection, OneCameraNoise) {
+TEST(FaultsCorruptImages, OneCameraNoise) {
   run_case({10, "noise_one", "camera 2 uniform noise", FaultKind::kNoise, 2, kFirst, kLast, 0, 1.0,
             Expect::kSafeOnly, 0, 3});
 }
 
-TEST(FaultInjection, AllStripes) {
+TEST(FaultsCorruptImages, AllStripes) {
   run_case({11, "stripes_all", "every image striped (readout fault)", FaultKind::kStripes, -1, kFirst, kLast,
             0, 1.0, Expect::kDegradeOrLose, 1, 3});
 }
 
-TEST(FaultInjection, TimestampsOutOfOrder) {
+TEST(FaultsTimingAndFreeze, TimestampsOutOfOrder) {
   run_case({12, "timestamps_backwards", "every timestamp 200 ms early", FaultKind::kTimestampOffset, -1,
             kFirst, kFirst + 2, -200000000, 1.0, Expect::kTrackOn, 0, 0});
 }
 
-TEST(FaultInjection, TimestampSkewBeyondPairingTolerance) {
+TEST(FaultsTimingAndFreeze, TimestampSkewBeyondPairingTolerance) {
   run_case({13, "timestamp_skew", "camera 1 stamped 30 ms late", FaultKind::kTimestampOffset, 1, kFirst,
             kLast, 30000000, 1.0, Expect::kTrackOn, 0, 0});
 }
 
-TEST(FaultInjection, OneCameraFrozen) {
+TEST(FaultsTimingAndFreeze, OneCameraFrozen) {
   run_case({14, "freeze_one", "camera 0 repeats frame 10", FaultKind::kFreeze, 0, kFirst, kFirst + 11, 0,
             1.0, Expect::kDegrade, 1, 3});
 }
 
-TEST(FaultInjection, EveryCameraFrozen) {
+TEST(FaultsTimingAndFreeze, EveryCameraFrozen) {
   run_case({15, "freeze_all", "every camera repeats frame 10", FaultKind::kFreeze, -1, kFirst, kFirst + 11,
             0, 1.0, Expect::kLose, 1, 3});
 }
+
+#endif  // MOCCD_SANITIZE
