@@ -64,5 +64,6 @@ output:
   session_file: /var/lib/moccd/session   # keeps session numbers increasing across restarts
 
 health:
-  stall_timeout_ms: 500        # no tracking result this long: a datagram with state lost goes out
+  stall_timeout_ms: 500        # no tracking result this long: a datagram with state lost goes out;
+                               # a thread stuck this long also withholds systemd's watchdog
   status_interval_ms: 1000     # status line to stderr (the journal) and systemd's STATUS

@@ -1,11 +1,5 @@
 # The tracking daemon's parts (config, pipeline threads, stream output, systemd), as a library so
 # that tests drive the very pipeline moccd-trackd runs. libsystemd for readiness and the watchdog.
-# The pipeline runs the tracker (include/moccd/tracker.hpp). On a tree without it the daemon, its
-# tool and its tests are left out, so everything else still builds.
-if(NOT EXISTS ${PROJECT_SOURCE_DIR}/include/moccd/tracker.hpp)
-  message(STATUS "moccd_daemon: include/moccd/tracker.hpp is not in this tree; daemon not built")
-  return()
-endif()
 find_path(SYSTEMD_INCLUDE_DIR systemd/sd-daemon.h REQUIRED)
 find_library(SYSTEMD_LIBRARY systemd REQUIRED)
 moccd_folder_library(moccd_daemon ${CMAKE_CURRENT_SOURCE_DIR}

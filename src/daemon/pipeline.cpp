@@ -5,6 +5,7 @@
 #include <cinttypes>
 #include <cstdio>
 
+#include "daemon/health_rules.hpp"
 #include "daemon/track_datagram.hpp"
 
 namespace moccd {
@@ -280,12 +281,11 @@ void Pipeline::output_loop() {
     const std::uint64_t now = monotonic_ns();
     if (camera_alert_.exchange(false, std::memory_order_acq_rel)) {
       send_alert(StreamAlert::kCameraLost, now);
-    } else if (now - last_result_ns_ > stall_ns_ && now - last_alert_ns_ > stall_ns_) {
-      // No result for too long: repeated every stall period while it lasts. No frames arriving
-      // either means the cameras are gone; frames arriving without results, the tracker is stuck.
-      // Compared as arrival + stall < now: the capture thread may have stored a time after `now`.
-      const std::uint64_t arrival = last_arrival_ns_.load(std::memory_order_acquire);
-      send_alert(arrival + stall_ns_ < now ? StreamAlert::kCameraLost : StreamAlert::kTrackingStalled, now);
+    } else {
+      // No result for too long (health_rules.hpp): tracking stalled or camera lost.
+      const StreamAlert alert = stall_alert(now, last_result_ns_, last_alert_ns_,
+                                            last_arrival_ns_.load(std::memory_order_acquire), stall_ns_);
+      if (alert != StreamAlert::kNone) send_alert(alert, now);
     }
   }
   send_alert(StreamAlert::kShutdown, monotonic_ns());
@@ -297,9 +297,8 @@ bool Pipeline::alive() const {
   // An idle thread turns every kPollMs, so that much comes on top of the stall timeout.
   const std::uint64_t limit = stall_ns_ + static_cast<std::uint64_t>(kPollMs) * 1000000ull;
   const std::uint64_t now = monotonic_ns();
-  // Compared as turn + limit > now: a turn stored after `now` was read is recent, not a wrap.
-  return tracking_turn_ns_.load(std::memory_order_relaxed) + limit > now &&
-         output_turn_ns_.load(std::memory_order_relaxed) + limit > now;
+  return turned_within(tracking_turn_ns_.load(std::memory_order_relaxed), now, limit) &&
+         turned_within(output_turn_ns_.load(std::memory_order_relaxed), now, limit);
 }
 
 PipelineSnapshot Pipeline::snapshot() const {

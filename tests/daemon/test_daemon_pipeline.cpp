@@ -2,8 +2,6 @@
 // runs, the output thread sends the authenticated stream to a socket of the test on 127.0.0.1.
 // Checks: every frame published in order, no heap allocation in the steady state of all threads
 // (status lines and systemd notifications included), and the service loop's watchdog and status.
-// Built with the daemon: src/daemon is left out of trees without the tracker.
-#if __has_include("moccd/tracker.hpp")
 #include <arpa/inet.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -103,6 +101,9 @@ struct Controller {
   StreamVerifier verifier{test_key()};
   std::uint64_t accepted = 0, in_order = 0, shutdowns = 0;
   std::uint64_t next_frame = 0, frames_in_order = 0;
+  std::uint64_t camera_lost = 0, stalled = 0;
+  std::uint64_t alerts_not_lost = 0;  // alerts that did not say lost without a valid pose
+  std::uint64_t last_alert_frame = 0;
 
   Controller() {
     fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
@@ -129,6 +130,12 @@ struct Controller {
       ++accepted;
       if (pose.sequence == accepted) ++in_order;
       if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kShutdown)) ++shutdowns;
+      if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kCameraLost)) ++camera_lost;
+      if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kTrackingStalled)) ++stalled;
+      if (pose.alert != 0) {
+        if (pose.state != 2 || pose.pose_valid) ++alerts_not_lost;
+        last_alert_frame = pose.frame_index;
+      }
       if (pose.alert == 0 && pose.frame_index == next_frame) {
         ++frames_in_order;
         ++next_frame;
@@ -142,17 +149,45 @@ void sleep_ms(int ms) {
   nanosleep(&t, nullptr);
 }
 
+// A capture source that passes on the first `frames` sets of another and then goes silent, as a
+// camera whose cable was pulled: acquire() times out until the pipeline stops.
+class SilentAfter : public hal::CaptureSource {
+ public:
+  SilentAfter(hal::CaptureSource& inner, int frames) : inner_(inner), left_(frames) {}
+  int camera_count() const override { return inner_.camera_count(); }
+  Status start() override { return inner_.start(); }
+  Status acquire(const hal::FrameSet** frames, int timeout_ms) override {
+    if (left_ == 0) {
+      sleep_ms(timeout_ms);
+      return Status::kTimeout;
+    }
+    const Status status = inner_.acquire(frames, timeout_ms);
+    if (ok(status)) --left_;
+    return status;
+  }
+  void release(const hal::FrameSet* frames) override { inner_.release(frames); }
+  void stop() override { inner_.stop(); }
+  const Message& last_error() const override { return inner_.last_error(); }
+  hal::CaptureStats stats() const override { return inner_.stats(); }
+
+ private:
+  hal::CaptureSource& inner_;
+  int left_;
+};
+
 struct Fixture {
   std::string dir;
   std::unique_ptr<DaemonConfig> config{new DaemonConfig};
   std::unique_ptr<hal::FileCapture> source;
+  std::unique_ptr<SilentAfter> silent;
   // make_unique's new, not the one CppUTest's leak macros rewrite (malloc based): the Pipeline is
   // over-aligned and needs the aligned operator new that its delete pairs with.
   std::unique_ptr<Pipeline> pipeline = std::make_unique<Pipeline>();
   Controller controller;
   Message error;
 
-  void init(const char* name, Pacing pacing, bool parallel) {
+  // silent_after >= 0: the source goes silent after that many sets.
+  void init(const char* name, Pacing pacing, bool parallel, int silent_after = -1) {
     dir = make_sequence(name, kFrames);
     config->hal = HalKind::kFile;
     config->pacing = pacing;
@@ -164,7 +199,12 @@ struct Fixture {
                                                     : hal::PlaybackMode::kAsFastAsPossible;
     source.reset(new hal::FileCapture(file));
     CHECK_TEXT(ok(source->init_status()), source->last_error().c_str());
-    CHECK_TEXT(ok(pipeline->init(*config, *source, false, source->rig(), source->sequence().person,
+    hal::CaptureSource* input = source.get();
+    if (silent_after >= 0) {
+      silent.reset(new SilentAfter(*source, silent_after));
+      input = silent.get();
+    }
+    CHECK_TEXT(ok(pipeline->init(*config, *input, false, source->rig(), source->sequence().person,
                                  source->sequence().init, test_key(), 77, error)),
                error.c_str());
   }
@@ -325,4 +365,41 @@ TEST(DaemonPipeline, ServiceLoopKeepsTheWatchdogFedAndStopsOnRequest) {
   CHECK(fx.controller.frames_in_order > 0);
 }
 
-#endif  // __has_include("moccd/tracker.hpp")
+TEST(DaemonPipeline, ASilentSourceIsReportedAsCameraLostOncePerStallPeriod) {
+  constexpr int kDelivered = 5;
+  constexpr int kStallMs = 250;
+  constexpr int kSilenceMs = 2000;
+  Fixture fx;
+  fx.config->stall_timeout_ms = kStallMs;
+  fx.init("silent", Pacing::kLockstep, false, kDelivered);
+  CHECK_TEXT(ok(fx.pipeline->start(fx.error)), fx.error.c_str());
+  // Every delivered set tracked and published, however long that takes (the test's timeout is the
+  // safety net); the silence is timed from there.
+  while (fx.pipeline->snapshot().poses_published < kDelivered) sleep_ms(1);
+  const std::uint64_t begin = monotonic_ns();
+  const std::uint64_t alerts_before = fx.pipeline->snapshot().alerts_sent;
+  int not_alive = 0;
+  while (monotonic_ns() - begin < kSilenceMs * 1000000ull) {
+    // The threads idle, they do not hang: the watchdog keeps being fed while the stream says lost.
+    if (!fx.pipeline->alive()) ++not_alive;
+    sleep_ms(10);
+  }
+  const std::uint64_t alerts = fx.pipeline->snapshot().alerts_sent - alerts_before;
+  const std::uint64_t window_ms = (monotonic_ns() - begin) / 1000000ull;
+  fx.pipeline->request_stop();
+  fx.pipeline->join();
+  fx.controller.drain();
+  LONGS_EQUAL(0, not_alive);
+  // Once per stall period while it lasts: more than a period apart, so at most one per period of
+  // the window and one more; at least 3 in 2 s leaves room for a loaded machine's scheduling.
+  CHECK_TEXT(alerts >= 3 && alerts <= window_ms / kStallMs + 1,
+             ("alerts in " + std::to_string(window_ms) + " ms of silence: " + std::to_string(alerts)).c_str());
+  CHECK(fx.controller.camera_lost >= alerts);
+  // Each says lost with no valid pose, at the last frame the stream carried.
+  UNSIGNED_LONGLONGS_EQUAL(0, fx.controller.alerts_not_lost);
+  UNSIGNED_LONGLONGS_EQUAL(kDelivered - 1, fx.controller.last_alert_frame);
+  UNSIGNED_LONGLONGS_EQUAL(kDelivered, fx.controller.frames_in_order);
+  UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
+  UNSIGNED_LONGLONGS_EQUAL(fx.pipeline->snapshot().sequence, fx.controller.accepted);
+  UNSIGNED_LONGLONGS_EQUAL(fx.controller.accepted, fx.controller.in_order);
+}
