@@ -5,7 +5,10 @@ target_compile_options(moccd_build_flags INTERFACE
   -Wcast-align -Wformat=2 -Wimplicit-fallthrough -Wmissing-declarations
   $<$<BOOL:${MOCCD_WERROR}>:-Werror>)
 if(MOCCD_SANITIZE)
-  target_compile_options(moccd_build_flags INTERFACE
+  # -O1 as the sanitizers' documentation advises: at -O0 Eigen's expression templates run tens of
+  # times slower (a tracker frame took about a second), which made the sanitizer run the longest
+  # part of CI. The checks are the same; asserts stay on (Debug: no NDEBUG).
+  target_compile_options(moccd_build_flags INTERFACE -O1
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(moccd_build_flags INTERFACE -fsanitize=address,undefined)
   target_compile_definitions(moccd_build_flags INTERFACE MOCCD_SANITIZE=1)

@@ -4,6 +4,11 @@ add_library(moccd_test_support STATIC support/main.cpp support/heap_counter.cpp
 target_link_libraries(moccd_test_support PUBLIC CppUTest::CppUTestExt CppUTest::CppUTest moccd Threads::Threads
                       PRIVATE moccd_build_flags)
 target_include_directories(moccd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+# Builds whose tests run many times slower than the optimised host build (the sanitizers; an
+# emulator running cross-built tests) run the shorter loops of support/test_length.hpp.
+if(MOCCD_SANITIZE OR CMAKE_CROSSCOMPILING_EMULATOR)
+  target_compile_definitions(moccd_test_support PUBLIC MOCCD_SHORT_TESTS=1)
+endif()
 
 # Reference libraries nobody here wrote, for tests only: GSL (Akima), OpenCV (projectPoints). They
 # are host packages (Debian does not make them co-installable for arm64), so the tests that use

@@ -1,7 +1,5 @@
 // The daemon's parts on their own: rings, latency figures, configuration errors, destinations,
 // session numbers, and the systemd notification protocol against a socket the test owns.
-// Built with the daemon: src/daemon is left out of trees without the tracker.
-#if __has_include("moccd/tracker.hpp")
 #include <arpa/inet.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -20,6 +18,7 @@
 #include "daemon/session.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "daemon/systemd_notifier.hpp"
+#include "test_length.hpp"
 
 #include <CppUTest/TestHarness.h>
 #include <CppUTest/MemoryLeakWarningPlugin.h>
@@ -91,7 +90,8 @@ TEST(SpscRing, FifoAndRefusesWhenFull) {
 
 TEST(SpscRing, TwoThreadsKeepOrderAndLoseNothing) {
   static SpscRing<std::uint32_t, 4> ring;
-  constexpr std::uint32_t kCount = 50000;
+  // Many laps of the 4 slots: every yield is a system call under qemu, so fewer there.
+  static const std::uint32_t kCount = static_cast<std::uint32_t>(test::test_count(50000, 5000));
   std::thread producer([] {
     for (std::uint32_t i = 1; i <= kCount; ++i)
       while (!ring.push(i)) std::this_thread::yield();
@@ -326,5 +326,3 @@ TEST(SystemdNotifier, NoWatchdogOutsideSystemd) {
   UNSIGNED_LONGLONGS_EQUAL(0, notifier.sent());
   UNSIGNED_LONGLONGS_EQUAL(0, notifier.failed());
 }
-
-#endif  // __has_include("moccd/tracker.hpp")

@@ -8,6 +8,7 @@
 #include "heap_counter.hpp"
 #include "moccd/kinematic_filter.hpp"
 #include "moccd/winner_takes_all.hpp"
+#include "test_length.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -28,7 +29,8 @@ TEST(FiltersNoHeap, BankStepsAllocateNothing) {
   int failures = 0;
   int winners[capacity::kMaxFilters] = {};
   moccd::test::HeapCounter heap;
-  for (int k = 0; k < 5000; ++k) {
+  const int steps = test::test_count(5000, 500);
+  for (int k = 0; k < steps; ++k) {
     Phi measured[capacity::kMaxFilters];
     WtaCandidate candidates[capacity::kMaxFilters];
     for (int m = 0; m < capacity::kMaxFilters; ++m) {
@@ -53,5 +55,5 @@ TEST(FiltersNoHeap, BankStepsAllocateNothing) {
   }
   LONGS_EQUAL(0, heap.allocations());
   LONGS_EQUAL(0, failures);
-  LONGS_EQUAL(5000, winners[0] + winners[1] + winners[2]);
+  LONGS_EQUAL(steps, winners[0] + winners[1] + winners[2]);
 }

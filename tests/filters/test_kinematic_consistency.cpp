@@ -10,6 +10,7 @@
 
 #include "filter_test_support.hpp"
 #include "moccd/kinematic_filter.hpp"
+#include "test_length.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -19,7 +20,8 @@ namespace {
 
 constexpr Real kDt = 0.04;
 constexpr int kRuns = 100;
-constexpr int kSteps = 100;
+// Fewer frames a run in the slow builds (test_length.hpp): the bands depend on kRuns only.
+constexpr int kSteps = test::test_count(100, 20);
 
 // One parameter's transition and process noise per unit spectral density (Bar-Shalom et al.,
 // Eq. 6.2.2-12 for CV, 6.2.3-8 for CA; CP is the random walk).

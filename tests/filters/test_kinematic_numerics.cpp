@@ -6,6 +6,7 @@
 
 #include "filter_test_support.hpp"
 #include "moccd/kinematic_filter.hpp"
+#include "test_length.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -111,11 +112,12 @@ TEST(AngleWrap, StateAnglesStayWrappedWhileSpinning) {
 
 TEST_GROUP(KinematicCovariance){};
 
-// 10,000 frames of noisy measurements with random, correlated MOCCD covariances: every call
-// succeeds, the covariances stay exactly symmetric and positive definite, and the posterior
-// variances of phi never exceed the ceiling of the measurement covariance (the posterior is at
-// least as certain as the measurement: P+ = (P^-1 + R^-1)^-1 <= R).
-TEST(KinematicCovariance, SymmetricAndPositiveDefiniteAfterTenThousandSteps) {
+// 10,000 frames (2,000 in the slow builds, test_length.hpp) of noisy measurements with random,
+// correlated MOCCD covariances: every call succeeds, the covariances stay exactly symmetric and
+// positive definite, and the posterior variances of phi never exceed the ceiling of the
+// measurement covariance (the posterior is at least as certain as the measurement:
+// P+ = (P^-1 + R^-1)^-1 <= R).
+TEST(KinematicCovariance, SymmetricAndPositiveDefiniteOverThousandsOfSteps) {
   const KinematicNoise noise;
   const Phi ceiling_var = per_parameter(noise.moccd_ceiling_sigma).array().square();
   for (int m = 0; m < 3; ++m) {
@@ -123,7 +125,7 @@ TEST(KinematicCovariance, SymmetricAndPositiveDefiniteAfterTenThousandSteps) {
     KinematicFilter filter = started(test::model_at(m), test::typical_phi());
     const int n = filter.state_dim();
     Real smallest_eigenvalue = kInf;
-    for (int k = 0; k < 10000; ++k) {
+    for (int k = 0; k < test::test_count(10000, 2000); ++k) {
       CHECK(ok(filter.predict(kDt)));
       Phi z = test::typical_phi();
       z(kP1x) += 0.3 * std::sin(0.01 * k) + 0.01 * gauss();

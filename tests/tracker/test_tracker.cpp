@@ -7,6 +7,7 @@
 #include "heap_counter.hpp"
 #include "moccd/tracker.hpp"
 #include "synthetic_views.hpp"
+#include "test_length.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -66,12 +67,13 @@ TEST_GROUP(TrackerLoop) {
 };
 
 TEST(TrackerLoop, TracksAScrewMotionThroughItsReversals) {
-  Sequence seq(40);
+  const int frames = test_count(40, 20);  // four reversals, two in the slow builds
+  Sequence seq(frames);
   Tracker tracker;
   Message error;
   CHECK_TRUE(ok(tracker.init(TrackerConfig{}, seq.rig, seq.person, coarse_init(seq.truth[0]), error)));
   double worst = 0;
-  for (int f = 0; f < 40; ++f) {
+  for (int f = 0; f < frames; ++f) {
     TrackOutput out;
     CHECK_TRUE(ok(tracker.step(f, stamp(f), seq.frames[f].views, out)));
     CHECK_TRUE(out.state == TrackState::kTracking);
@@ -141,7 +143,7 @@ TEST(TrackerLoop, ZeroHeapOverManyFrames) {
   TrackOutput out;
   tracker.step(0, stamp(0), seq.frames[0].views, out);
   HeapCounter heap;
-  for (int f = 1; f < 200; ++f) tracker.step(f, stamp(f), seq.frames[f % 8].views, out);
+  for (int f = 1; f < test_count(200, 40); ++f) tracker.step(f, stamp(f), seq.frames[f % 8].views, out);
   LONGS_EQUAL(0, heap.allocations());
 }
 
