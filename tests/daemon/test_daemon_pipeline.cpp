@@ -244,16 +244,23 @@ class NotifyListener {
 
  private:
   void read_loop() {
-    char buf[512];
-    while (!quit_.load()) {
-      const ssize_t n = recv(fd_, buf, sizeof buf - 1, 0);
-      if (n <= 0) continue;
-      buf[n] = '\0';
-      if (std::strcmp(buf, "READY=1") == 0) ++ready;
-      if (std::strcmp(buf, "WATCHDOG=1") == 0) ++watchdog;
-      if (std::strncmp(buf, "STATUS=frames=", 14) == 0) ++status;
-      if (std::strcmp(buf, "STOPPING=1") == 0) ++stopping;
+    while (!quit_.load()) receive(0);
+    // Everything sent before stop() is queued in the socket: count it too, or a loaded machine
+    // loses the last notification (STOPPING=1) to the race between sender and quit_.
+    while (receive(MSG_DONTWAIT)) {
     }
+  }
+  // One datagram; false when none was waiting.
+  bool receive(int flags) {
+    char buf[512];
+    const ssize_t n = recv(fd_, buf, sizeof buf - 1, flags);
+    if (n <= 0) return false;
+    buf[n] = '\0';
+    if (std::strcmp(buf, "READY=1") == 0) ++ready;
+    if (std::strcmp(buf, "WATCHDOG=1") == 0) ++watchdog;
+    if (std::strncmp(buf, "STATUS=frames=", 14) == 0) ++status;
+    if (std::strcmp(buf, "STOPPING=1") == 0) ++stopping;
+    return true;
   }
   std::string path_;
   int fd_ = -1;

@@ -9,6 +9,7 @@
 #include "moccd/contour.hpp"
 #include "moccd/moccd.hpp"
 #include "synthetic_views.hpp"
+#include "test_length.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -99,7 +100,8 @@ TEST(MoccdFit, ConfirmationSeparatesConvergedFromStuckFits) {
   tight_sigma << 5e-4, 5e-4, 5e-4, 1e-3, 1e-3, 1e-3, 1e-3, 5e-4, 5e-4;
   const PhiCov tight = tight_sigma.cwiseProduct(tight_sigma).asDiagonal();
   int failed_fits = 0;
-  for (int trial = 0; trial < 24; ++trial) {
+  const int trials = test_count(24, 8);
+  for (int trial = 0; trial < trials; ++trial) {
     const MoccdResult& good =
         scene.moccd.fit(scene.rig, scene.views.views, perturbed(scene.truth, rng, 0.02, 0.05),
                         test_prior_cov());
@@ -120,7 +122,7 @@ TEST(MoccdFit, ConfirmationSeparatesConvergedFromStuckFits) {
                .asCharString());
     }
   }
-  CHECK_TRUE(failed_fits >= 6);  // the test must see failed fits to say anything
+  CHECK_TRUE(failed_fits >= trials / 4);  // the test must see failed fits to say anything
 }
 
 TEST(MoccdFit, CovarianceContractsAndStaysSymmetricPositive) {
@@ -243,11 +245,13 @@ TEST(MoccdGradient, MatchesCentralDifferencesOfTheFrozenCost) {
 // principal direction of the reported covariance as the ratio of the empirical variance to the
 // reported one. With 39 degrees of freedom that ratio scatters by about +-45 % (95 %) around its
 // true value. A safety system must not get a covariance that is too small: no direction may be
-// overconfident by more than a factor 2 in variance. Measured: ratios 0.09 to 1.25, i.e. the
+// overconfident by more than a factor 2 in variance. The slow builds use 16 seeds, whose ratios
+// scatter by about a factor 2 (15 degrees of freedom: 0.4 to 1.8 at 95 %), so they allow 3. Measured: ratios 0.09 to 1.25, i.e. the
 // report is up to about 3 times too wide in standard deviation along a few directions, never
 // too narrow.
 TEST(MoccdFit, CovarianceMatchesTheSpreadOverNoiseSeeds) {
-  constexpr int kSeeds = 40;
+  constexpr int kSeeds = test_count(40, 16);
+  const double max_ratio = kShortTests ? 3.0 : 2.0;
   Phi results[kSeeds];
   PhiCov reported = PhiCov::Zero();
   const Rig rig = make_test_rig(3);
@@ -276,7 +280,7 @@ TEST(MoccdFit, CovarianceMatchesTheSpreadOverNoiseSeeds) {
   for (int i = 0; i < kPhiDim; ++i) {
     const Phi v = eig.eigenvectors().col(i);
     const double ratio = v.dot(spread * v) / eig.eigenvalues()(i);
-    if (!(ratio < 2.0 && ratio > 1.0 / 16)) {
+    if (!(ratio < max_ratio && ratio > 1.0 / 16)) {
       FAIL(StringFromFormat("direction %d: reported sd %.3g, spread sd %.3g, variance ratio %.2f", i,
                             std::sqrt(eig.eigenvalues()(i)), std::sqrt(v.dot(spread * v)), ratio)
                .asCharString());
