@@ -88,7 +88,8 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
       params.max_iterations < 1 || params.min_iterations < 1 || !(params.step_tolerance > 0) ||
       !(params.max_step_mahalanobis > 0) || !(params.smoothing_samples >= 0) ||
       !(params.min_radius > 0 && params.max_radius > params.min_radius) ||
-      !(params.robust_tukey_c >= 0) || !(params.robust_min_scale_px > 0)) {
+      !(params.robust_tukey_c >= 0) || !(params.robust_min_scale_px > 0) ||
+      !(params.inner_reach_of_width >= 0) || !(params.min_inner_reach_px >= 0)) {
     error.set("moccd: a parameter is out of its range (see moccd_params.hpp)");
     return Status::kInvalidArgument;
   }
@@ -134,9 +135,8 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
     for (int j = -h; j <= h; ++j) {
       const Real offset = j * params_.pixel_step;
       float value;
-      if (offset < -inner_reach) {
-        value = kOutsideImage;
-      } else if (!sample_bilinear(image, s.point.x() + offset * s.normal.x(),
+      if (offset < -inner_reach ||
+          !sample_bilinear(image, s.point.x() + offset * s.normal.x(),
                            s.point.y() + offset * s.normal.y(), inv_max, &value)) {
         value = kOutsideImage;
       } else if (value >= saturation) {
@@ -265,19 +265,21 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
 void Moccd::assemble_normal_equations(const Rig& rig) {
   data_hessian_.setZero();
   data_gradient_.setZero();
-  int n = 0;
-  for (int c = 0; c < camera_count(rig); ++c) {
-    if (!camera_active_[c]) continue;
-    for (int k = 0; k < contours_[c].sample_count; ++k) {
-      const NormalSums& sums = normal_sums_[c][k];
-      if (sums.used) displacement_scratch_[n++] = std::abs(sums.pull / sums.information);
-    }
-  }
   Real cut = 0;  // 0: every point weighs 1
-  if (params_.robust_tukey_c > 0 && n > 0) {
-    std::nth_element(displacement_scratch_, displacement_scratch_ + n / 2, displacement_scratch_ + n);
-    const Real scale = std::max(params_.robust_min_scale_px, 1.4826 * displacement_scratch_[n / 2]);
-    cut = params_.robust_tukey_c * scale;
+  if (params_.robust_tukey_c > 0) {
+    int n = 0;
+    for (int c = 0; c < camera_count(rig); ++c) {
+      if (!camera_active_[c]) continue;
+      for (int k = 0; k < contours_[c].sample_count; ++k) {
+        const NormalSums& sums = normal_sums_[c][k];
+        if (sums.used) displacement_scratch_[n++] = std::abs(sums.pull / sums.information);
+      }
+    }
+    if (n > 0) {
+      std::nth_element(displacement_scratch_, displacement_scratch_ + n / 2, displacement_scratch_ + n);
+      const Real scale = std::max(params_.robust_min_scale_px, 1.4826 * displacement_scratch_[n / 2]);
+      cut = params_.robust_tukey_c * scale;
+    }
   }
   for (int c = 0; c < camera_count(rig); ++c) {
     if (!camera_active_[c]) continue;

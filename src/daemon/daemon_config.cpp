@@ -136,6 +136,10 @@ const RealParam kMoccdReals[] = {
     {"min_separation", &MoccdParams::min_separation, 0, 1e3},
     {"confirm_tolerance_px", &MoccdParams::confirm_tolerance_px, 0.01, 100},
     {"confirm_min_gain", &MoccdParams::confirm_min_gain, 0, 100},
+    {"inner_reach_of_width", &MoccdParams::inner_reach_of_width, 0, 10},
+    {"min_inner_reach_px", &MoccdParams::min_inner_reach_px, 0, 100},
+    {"robust_tukey_c", &MoccdParams::robust_tukey_c, 0, 100},
+    {"robust_min_scale_px", &MoccdParams::robust_min_scale_px, 0.01, 100},
     {"min_radius", &MoccdParams::min_radius, 0.001, 0.5},
     {"max_radius", &MoccdParams::max_radius, 0.001, 0.5},
 };
