@@ -55,6 +55,12 @@ assert rows[3]["error_p1_m"] == "", "frame 3 has no ground truth: no error"
 assert all(float(r["error_p2_m"]) >= 0 for r in rows if r["error_p2_m"]), "errors"
 assert all(r["state"] in ("tracking", "degraded", "lost") for r in rows), "states"
 assert all((r["state"] == "lost") == (r["pose_valid"] == "0") for r in rows), "lost means no pose"
+import math
+for r in rows:  # the estimate: the forearm between p1 and p2 has the sequence's length
+    p1 = [float(r[k]) for k in ("p1_x", "p1_y", "p1_z")]
+    p2 = [float(r[k]) for k in ("p2_x", "p2_y", "p2_z")]
+    assert abs(math.dist(p1, p2) - 0.27) < 1e-3, "forearm length of the estimate"
+    assert 0 < float(r["r1"]) < 0.2 and 0 < float(r["r4"]) < 0.2, "radii of the estimate"
 PY
 grep -q "<svg" "$work/r.svg" || fail "no SVG histogram"
 [ -f "$work/ov/tiny_lateral/cam0_000000.png" ] || fail "no overlay of frame 0"

@@ -57,8 +57,8 @@ std::string trace_csv(const std::vector<SequenceRun>& runs) {
   std::string text =
       "sequence,frame,state,pose_valid,winner_model,rule,confirmation,separation,"
       "prediction_distance,iterations,converged,failure,cameras_used,error_p1_m,error_p2_m,"
-      "error_p3_m\n";
-  char line[512];
+      "error_p3_m,p1_x,p1_y,p1_z,p2_x,p2_y,p2_z,p3_x,p3_y,p3_z,alpha1,beta1,alpha2,beta2,r1,r4\n";
+  char line[1024];
   for (const SequenceRun& run : runs) {
     for (const FrameTrace& row : run.trace) {
       const TrackOutput& o = row.out;
@@ -67,12 +67,19 @@ std::string trace_csv(const std::vector<SequenceRun>& runs) {
         std::snprintf(errors, sizeof errors, "%.4f,%.4f,%.4f", row.error_m[0], row.error_m[1],
                       row.error_m[2]);
       }
-      std::snprintf(line, sizeof line, "%s,%d,%s,%d,%s,%s,%.3f,%.3f,%.3f,%d,%d,%s,%d,%s\n",
+      // The reported estimate, valid or not: where the track went, for a person to follow it.
+      const LimbPoints& p = o.points;
+      std::snprintf(line, sizeof line,
+                    "%s,%d,%s,%d,%s,%s,%.3f,%.3f,%.3f,%d,%d,%s,%d,%s,"
+                    "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
+                    "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
                     run.score.name.c_str(), row.frame, track_state_name(o.state),
                     o.pose_valid ? 1 : 0, o.winner >= 0 ? motion_model_name(o.winner_model) : "",
                     wta_rule_name(o.rule), o.confirmation, o.separation, o.prediction_distance,
                     o.iterations, o.converged ? 1 : 0, fit_failure_name(o.failure),
-                    o.cameras_used, errors);
+                    o.cameras_used, errors, p.p1.x(), p.p1.y(), p.p1.z(), p.p2.x(), p.p2.y(),
+                    p.p2.z(), p.p3.x(), p.p3.y(), p.p3.z(), o.phi[kAlpha1], o.phi[kBeta1],
+                    o.phi[kAlpha2], o.phi[kBeta2], o.phi[kR1], o.phi[kR4]);
       text += line;
     }
   }
