@@ -183,9 +183,18 @@ void Pipeline::worker_loop(int instance) {
 }
 
 void Pipeline::track(const hal::FrameSet& set, std::uint64_t acquired_ns, PoseItem& item) {
+  // A camera whose image repeats its previous one exactly is frozen (hal/frozen_frame.hpp): its
+  // stale image is left out, so the tracker sees the camera as missing and never reports
+  // tracking on it. Every present camera is checked, so a camera is judged on consecutive images.
   ImageView images[capacity::kMaxCameras];
-  for (int c = 0; c < set.camera_count && c < capacity::kMaxCameras; ++c)
-    if (set.cameras[c].present) images[c] = set.cameras[c].image;
+  for (int c = 0; c < set.camera_count && c < capacity::kMaxCameras; ++c) {
+    const ImageView image = set.cameras[c].present ? set.cameras[c].image : ImageView{};
+    if (frozen_.repeated(c, image)) {
+      frozen_images_.fetch_add(1, std::memory_order_relaxed);
+      continue;
+    }
+    images[c] = image;
+  }
   TrackOutput out;
   if (worker_count_ == 0) {
     tracker_.step(set.frame_index, set.timestamp_ns, images, out);
@@ -307,6 +316,7 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.frames_dropped = frames_dropped_.load(std::memory_order_relaxed);
   s.frames_tracked = frames_tracked_.load(std::memory_order_relaxed);
   s.incomplete_sets = incomplete_sets_.load(std::memory_order_relaxed);
+  s.frozen_images = frozen_images_.load(std::memory_order_relaxed);
   s.source_dropped = source_dropped_.load(std::memory_order_relaxed);
   s.capture_errors = capture_errors_.load(std::memory_order_relaxed);
   s.poses_published = poses_published_.load(std::memory_order_relaxed);
@@ -324,10 +334,10 @@ void Pipeline::format_status(char* out, std::size_t size) const {
   static const char* const kStates[] = {"tracking", "degraded", "lost"};
   std::snprintf(out, size,
                 "frames=%" PRIu64 " tracked=%" PRIu64 " drops=%" PRIu64 " source_drops=%" PRIu64
-                " incomplete=%" PRIu64 " state=%s published=%" PRIu64 " alerts=%" PRIu64
-                " send_failures=%" PRIu64 " latency_ms p50=%.2f p99=%.2f max=%.2f",
+                " incomplete=%" PRIu64 " frozen=%" PRIu64 " state=%s published=%" PRIu64
+                " alerts=%" PRIu64 " send_failures=%" PRIu64 " latency_ms p50=%.2f p99=%.2f max=%.2f",
                 s.frames_captured, s.frames_tracked, s.frames_dropped + s.pose_ring_drops,
-                s.source_dropped, s.incomplete_sets, kStates[s.state > 2 ? 2 : s.state],
+                s.source_dropped, s.incomplete_sets, s.frozen_images, kStates[s.state > 2 ? 2 : s.state],
                 s.poses_published, s.alerts_sent, s.send_failures, s.latency.median_ms,
                 s.latency.p99_ms, s.latency.max_ms);
 }

@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -57,12 +58,21 @@ std::string make_sequence(const char* name, int frames) {
              "version: 1\nname: pipeline\nframes: " + std::to_string(frames) +
                  "\nfps: 25\nforearm_length: 0.27\nhand_length: 0.19\n"
                  "init: [-0.2, 0.0, 1.2, 0.0, 0.0, 0.0, 0.0, 0.045, 0.042]\n");
-  std::string image = "P5\n160 120\n255\n";
-  for (int y = 0; y < 120; ++y) image.append(160, static_cast<char>(y >= 50 && y < 70 ? 200 : 60));
   for (int c = 0; c < 3; ++c) {
     const std::string cam = dir + "/cam" + std::to_string(c);
     mkdir(cam.c_str(), 0700);
     for (int f = 0; f < frames; ++f) {
+      // Read noise of +-2 grey levels, different in every frame as a real sensor's: the pipeline
+      // takes an image that repeats the camera's previous one exactly for a frozen camera.
+      std::uint32_t noise = 2654435761u * static_cast<std::uint32_t>(f * 3 + c + 1);
+      std::string image = "P5\n160 120\n255\n";
+      for (int y = 0; y < 120; ++y) {
+        for (int x = 0; x < 160; ++x) {
+          noise = noise * 1664525u + 1013904223u;
+          const int level = (y >= 50 && y < 70 ? 200 : 60) + static_cast<int>((noise >> 24) % 5) - 2;
+          image.push_back(static_cast<char>(level));
+        }
+      }
       char file[32];
       std::snprintf(file, sizeof file, "/%06d.pgm", f);
       FILE* out = std::fopen((cam + file).c_str(), "wb");
@@ -313,6 +323,7 @@ TEST(DaemonPipeline, EveryFrameInOrderAndNoHeapInTheSteadyState) {
   UNSIGNED_LONGLONGS_EQUAL(kFrames, s.frames_captured);
   UNSIGNED_LONGLONGS_EQUAL(kFrames, s.frames_tracked);
   UNSIGNED_LONGLONGS_EQUAL(0, s.frames_dropped);
+  UNSIGNED_LONGLONGS_EQUAL(0, s.frozen_images);  // every frame has its own noise
   UNSIGNED_LONGLONGS_EQUAL(kFrames, s.poses_published);
   UNSIGNED_LONGLONGS_EQUAL(kFrames, s.latency.count);
   UNSIGNED_LONGLONGS_EQUAL(kFrames + 1 + s.alerts_sent, s.sequence);

@@ -47,19 +47,27 @@ forearm_length: 0.27
 hand_length: 0.19
 init: [-0.2, 0.0, 1.2, 0.0, 0.0, 0.0, 0.0, 0.045, 0.042]
 YAML
-  # One image: grey 60 with a band of 200 across rows 50..69.
-  local image="$dir/.frame.pgm"
+  # Grey 60 with a band of 200 across rows 50..69. Row 0 carries read noise of +-2 grey levels
+  # (the characters ':' to '>' are 58 to 62), different in every image as a real sensor's: the
+  # daemon takes an image that repeats its camera's previous one exactly for a frozen camera.
+  local rest="$dir/.rest.pgm" levels=':;<=>' seed=12345 c f x row
   {
-    printf 'P5\n%d %d\n255\n' "$w" "$h"
-    head -c $((50 * w)) /dev/zero | tr '\0' '\074'
+    head -c $((49 * w)) /dev/zero | tr '\0' '\074'
     head -c $((20 * w)) /dev/zero | tr '\0' '\310'
     head -c $(((h - 70) * w)) /dev/zero | tr '\0' '\074'
-  } > "$image"
+  } > "$rest"
   for c in 0 1 2; do
     mkdir -p "$dir/cam$c"
-    for ((f = 0; f < frames; f++)); do cp "$image" "$dir/cam$c/$(printf '%06d' "$f").pgm"; done
+    for ((f = 0; f < frames; f++)); do
+      row=""
+      for ((x = 0; x < w; x++)); do
+        seed=$(((seed * 1103515245 + 12345) % 2147483648))
+        row+=${levels:$(((seed >> 16) % 5)):1}
+      done
+      { printf 'P5\n%d %d\n255\n%s' "$w" "$h" "$row"; cat "$rest"; } > "$dir/cam$c/$(printf '%06d' "$f").pgm"
+    done
   done
-  rm -f "$image"
+  rm -f "$rest"
 }
 
 # wait_for_file FILE SECONDS

@@ -1,0 +1,197 @@
+// A frozen camera through the whole daemon pipeline (src/daemon/pipeline.cpp): the file HAL replays
+// the rendered sequence of replay_fixture.hpp with a camera (or every camera) repeating frame 10's
+// image for frames 10..21, the tracker runs on the pipeline's tracking thread, and the test reads
+// the authenticated stream on 127.0.0.1 as the controller would. A repeated image must be taken
+// for a missing camera: never a tracking state on stale images, lost with no valid pose when every
+// camera is frozen, tracking again once the images move.
+#include <arpa/inet.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "daemon/pipeline.hpp"
+#include "file/file_capture.hpp"
+#include "replay_fixture.hpp"
+
+#include <CppUTest/TestHarness.h>
+#include <CppUTest/MemoryLeakWarningPlugin.h>
+
+// As the fault tests: the replay is not rendered in sanitizer builds (docs/reliability.md).
+#ifndef MOCCD_SANITIZE
+
+using namespace moccd;
+using namespace moccd::daemon;
+using namespace moccd::test;
+
+namespace {
+
+constexpr int kFreezeFirst = 10;  // the image of this frame is repeated ...
+constexpr int kFreezeLast = 21;   // ... up to this frame: frames 11..21 are repeats
+constexpr int kRecovery = 3;      // frames after the freeze within which tracking must resume
+
+StreamKey test_key() {
+  StreamKey key;
+  for (int i = 0; i < 32; ++i) key.bytes[i] = static_cast<std::uint8_t>(0x51 + i);
+  return key;
+}
+
+struct FrameSeen {
+  int count = 0;  // datagrams with this frame's tracking result
+  std::uint8_t state = 2;
+  bool pose_valid = false;
+  std::uint8_t camera_mask = 0;
+};
+
+// The controller's end: a UDP socket on 127.0.0.1 and the verifier; records each frame's result.
+struct Controller {
+  int fd = -1;
+  int port = 0;
+  StreamVerifier verifier{test_key()};
+  FrameSeen frames[kReplayFrames];
+  std::uint64_t accepted = 0, shutdowns = 0, other_frames = 0;
+
+  Controller() {
+    fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    CHECK(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
+    socklen_t len = sizeof addr;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+    port = ntohs(addr.sin_port);
+  }
+  ~Controller() { close(fd); }
+
+  void drain() {
+    std::uint8_t buf[1024];
+    PoseDatagram pose;
+    for (;;) {
+      const ssize_t n = recv(fd, buf, sizeof buf, MSG_DONTWAIT | MSG_TRUNC);
+      if (n < 0) return;
+      if (verifier.verify(buf, static_cast<std::size_t>(n), pose) != StreamReject::kNone) continue;
+      ++accepted;
+      if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kShutdown)) ++shutdowns;
+      if (pose.alert != static_cast<std::uint8_t>(StreamAlert::kNone)) continue;
+      if (pose.frame_index >= static_cast<std::uint64_t>(kReplayFrames)) {
+        ++other_frames;
+        continue;
+      }
+      FrameSeen& f = frames[pose.frame_index];
+      ++f.count;
+      f.state = pose.state;
+      f.pose_valid = pose.pose_valid;
+      f.camera_mask = pose.camera_mask;
+    }
+  }
+};
+
+void sleep_ms(int ms) {
+  timespec t{0, static_cast<long>(ms) * 1000000L};
+  nanosleep(&t, nullptr);
+}
+
+struct FrozenRun {
+  Controller controller;
+  PipelineSnapshot snapshot;
+};
+
+// Replays the sequence through the daemon's pipeline with `camera` (-1: all) frozen.
+void run_frozen(int camera, FrozenRun& run) {
+  std::unique_ptr<DaemonConfig> config(new DaemonConfig);
+  config->hal = HalKind::kFile;
+  config->pacing = Pacing::kLockstep;
+  config->tracker = replay_config();
+  config->stall_timeout_ms = 60000;  // about freezes, not stalls: no alert however slow the machine
+  std::snprintf(config->destination, sizeof config->destination, "127.0.0.1:%d", run.controller.port);
+  hal::FileCaptureConfig file;
+  file.sequence_dir = replay_dir();
+  hal::FaultEvent freeze;
+  freeze.kind = hal::FaultKind::kFreeze;
+  freeze.camera = camera;
+  freeze.first_frame = kFreezeFirst;
+  freeze.last_frame = kFreezeLast;
+  CHECK_TRUE(file.faults.add(freeze));
+  hal::FileCapture source(file);
+  CHECK_TEXT(ok(source.init_status()), source.last_error().c_str());
+  // make_unique: the Pipeline is over-aligned (see tests/daemon/test_daemon_pipeline.cpp).
+  std::unique_ptr<Pipeline> pipeline = std::make_unique<Pipeline>();
+  Message error;
+  CHECK_TEXT(ok(pipeline->init(*config, source, false, source.rig(), source.sequence().person,
+                               source.sequence().init, test_key(), 5, error)),
+             error.c_str());
+  CHECK_TEXT(ok(pipeline->start(error)), error.c_str());
+  while (!pipeline->finished()) {
+    run.controller.drain();
+    sleep_ms(5);
+  }
+  pipeline->join();
+  run.controller.drain();
+  run.snapshot = pipeline->snapshot();
+}
+
+// What holds for every run: each frame published once, tracking before the freeze and after it.
+void check_common(const FrozenRun& run) {
+  const Controller& c = run.controller;
+  UNSIGNED_LONGLONGS_EQUAL(kReplayFrames, run.snapshot.frames_tracked);
+  UNSIGNED_LONGLONGS_EQUAL(0, run.snapshot.frames_dropped);
+  UNSIGNED_LONGLONGS_EQUAL(run.snapshot.sequence, c.accepted);
+  UNSIGNED_LONGLONGS_EQUAL(1, c.shutdowns);
+  UNSIGNED_LONGLONGS_EQUAL(0, c.other_frames);
+  UNSIGNED_LONGLONGS_EQUAL(0, c.verifier.rejected());
+  for (int f = 0; f < kReplayFrames; ++f) {
+    LONGS_EQUAL_TEXT(1, c.frames[f].count, ("datagrams of frame " + std::to_string(f)).c_str());
+    if (c.frames[f].state == static_cast<std::uint8_t>(TrackState::kLost)) CHECK_FALSE(c.frames[f].pose_valid);
+  }
+  // Frame 10 is still a fresh image; the replay tracks from frame 2 on (test_faults.cpp).
+  for (int f = 2; f <= kFreezeFirst; ++f)
+    LONGS_EQUAL_TEXT(0, c.frames[f].state, ("state before the freeze, frame " + std::to_string(f)).c_str());
+  // The images move again from frame 22: tracking within kRecovery frames, and it stays.
+  for (int f = kFreezeLast + 1 + kRecovery; f < kReplayFrames; ++f)
+    LONGS_EQUAL_TEXT(0, c.frames[f].state, ("state after the freeze, frame " + std::to_string(f)).c_str());
+}
+
+}  // namespace
+
+// The pipeline's threads allocate and free in other threads than the test's: CppUTest's leak table
+// is not thread-safe, so its new/delete bookkeeping is off for this group.
+TEST_GROUP(DaemonFrozenCamera) {
+  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
+  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+};
+
+TEST(DaemonFrozenCamera, OneFrozenCameraIsDegradedNeverTracking) {
+  FrozenRun run;
+  run_frozen(0, run);
+  check_common(run);
+  const Controller& c = run.controller;
+  // From the first repeated image (frame 11) to the last: degraded on cameras 1 and 2 with a
+  // valid pose, camera 0 not among the cameras that delivered.
+  for (int f = kFreezeFirst + 1; f <= kFreezeLast; ++f) {
+    const std::string where = "frame " + std::to_string(f);
+    LONGS_EQUAL_TEXT(static_cast<int>(TrackState::kDegraded), c.frames[f].state, where.c_str());
+    CHECK_TEXT(c.frames[f].pose_valid, where.c_str());
+    LONGS_EQUAL_TEXT(0, c.frames[f].camera_mask & 1u, where.c_str());
+  }
+  UNSIGNED_LONGLONGS_EQUAL(kFreezeLast - kFreezeFirst, run.snapshot.frozen_images);
+}
+
+TEST(DaemonFrozenCamera, EveryCameraFrozenIsLostWithoutAValidPose) {
+  FrozenRun run;
+  run_frozen(-1, run);
+  check_common(run);
+  const Controller& c = run.controller;
+  for (int f = kFreezeFirst + 1; f <= kFreezeLast; ++f) {
+    const std::string where = "frame " + std::to_string(f);
+    LONGS_EQUAL_TEXT(static_cast<int>(TrackState::kLost), c.frames[f].state, where.c_str());
+    CHECK_FALSE_TEXT(c.frames[f].pose_valid, where.c_str());
+    LONGS_EQUAL_TEXT(0, c.frames[f].camera_mask, where.c_str());
+  }
+  UNSIGNED_LONGLONGS_EQUAL(3 * (kFreezeLast - kFreezeFirst), run.snapshot.frozen_images);
+}
+
+#endif  // MOCCD_SANITIZE
