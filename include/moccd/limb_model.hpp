@@ -181,6 +181,13 @@ Status limb_outline(const PhiT<T>& phi, const PersonDimensions& person, const Ve
   return Status::kOk;
 }
 
+// The angle between the forearm and hand axes of phi (radians, 0 = a straight wrist).
+Real wrist_bend(const Phi& phi);
+
+// Turns the hand axis of phi towards the forearm axis, in the plane of the two, until the wrist
+// bends by at most max_bend; leaves phi as it is when it bends less. Returns whether it changed phi.
+bool limit_wrist_bend(Phi& phi, Real max_bend);
+
 // p1, p2, p3 of phi (Eq. 5 and 6).
 LimbPoints limb_points(const Phi& phi, const PersonDimensions& person);
 // The same, with the Jacobians d p2 / d phi and d p3 / d phi (3x9); either may be null.

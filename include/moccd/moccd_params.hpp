@@ -106,6 +106,16 @@ struct MoccdParams {
   // 9 cm is not a human forearm; the estimate is clamped into this range after each step.
   Real min_radius = 0.015;
   Real max_radius = 0.09;
+
+  // Anatomical range of the wrist (radians): the angle between the forearm and hand axes is
+  // clamped to it after each step, by turning the hand towards the forearm. Normal active ranges
+  // are about 80 degrees of flexion, 70 of extension and 20 to 30 of radial and ulnar deviation;
+  // 85 degrees leaves room for the model's hand axis (wrist to fingertip), which a curled hand
+  // bends further than its metacarpals. Without it a fit can fold the hand back along the forearm
+  // onto a clutter edge, a pose no person can take (on the rendered standard suite 116 of 1680
+  // frames of the three-filter tracker ended bent by 150 degrees or more, all of them more than
+  // 12 cm off). 0 turns the limit off.
+  Real max_wrist_bend = 1.4835;  // 85 degrees
 };
 
 }  // namespace moccd

@@ -1,6 +1,30 @@
 #include "moccd/limb_model.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace moccd {
+
+Real wrist_bend(const Phi& phi) {
+  const Vec3 forearm = limb_direction(phi(kAlpha1), phi(kBeta1));
+  const Vec3 hand = limb_direction(phi(kAlpha2), phi(kBeta2));
+  return std::atan2(forearm.cross(hand).norm(), forearm.dot(hand));
+}
+
+bool limit_wrist_bend(Phi& phi, Real max_bend) {
+  if (!(wrist_bend(phi) > max_bend)) return false;
+  const Vec3 forearm = limb_direction(phi(kAlpha1), phi(kBeta1));
+  const Vec3 hand = limb_direction(phi(kAlpha2), phi(kBeta2));
+  // The direction of the bend: the hand's part across the forearm. A hand folded straight back
+  // has none; any direction across the forearm is as good as another then.
+  Vec3 across = hand - hand.dot(forearm) * forearm;
+  if (across.norm() < 1e-9) across = forearm.unitOrthogonal();
+  const Vec3 limited = std::cos(max_bend) * forearm + std::sin(max_bend) * across.normalized();
+  // limb_direction is (cos b cos a, sin b cos a, -sin a).
+  phi(kAlpha2) = std::asin(std::clamp<Real>(-limited.z(), -1, 1));
+  phi(kBeta2) = std::atan2(limited.y(), limited.x());
+  return true;
+}
 
 LimbPoints limb_points(const Phi& phi, const PersonDimensions& person) {
   const LimbGeometry<Real> g = limb_geometry(phi, person);

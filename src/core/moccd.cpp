@@ -89,7 +89,8 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
       !(params.max_step_mahalanobis > 0) || !(params.smoothing_samples >= 0) ||
       !(params.min_radius > 0 && params.max_radius > params.min_radius) ||
       !(params.robust_tukey_c >= 0) || !(params.robust_min_scale_px > 0) ||
-      !(params.inner_reach_of_width >= 0) || !(params.min_inner_reach_px >= 0)) {
+      !(params.inner_reach_of_width >= 0) || !(params.min_inner_reach_px >= 0) ||
+      !(params.max_wrist_bend >= 0 && params.max_wrist_bend <= kPi)) {
     error.set("moccd: a parameter is out of its range (see moccd_params.hpp)");
     return Status::kInvalidArgument;
   }
@@ -396,6 +397,7 @@ void Moccd::clamp_to_model_range(Phi& phi) const {
   wrap_phi_angles(phi);
   phi[kR1] = std::clamp(phi[kR1], params_.min_radius, params_.max_radius);
   phi[kR4] = std::clamp(phi[kR4], params_.min_radius, params_.max_radius);
+  if (params_.max_wrist_bend > 0) limit_wrist_bend(phi, params_.max_wrist_bend);
 }
 
 int Moccd::camera_count(const Rig& rig) { return std::clamp(rig.camera_count, 0, capacity::kMaxCameras); }
@@ -519,7 +521,7 @@ const MoccdResult& Moccd::fit(const Rig& rig, const ImageView images[], const Ph
   }
 
   Phi mean = prior_mean;
-  wrap_phi_angles(mean);
+  clamp_to_model_range(mean);  // a prediction may extrapolate out of the model's range
   PhiCov cov = prior_cov;
   for (int iteration = 1; iteration <= params_.max_iterations; ++iteration) {
     const FitFailure failure = evaluate(rig, images, mean, cov, false);

@@ -142,6 +142,7 @@ const RealParam kMoccdReals[] = {
     {"robust_min_scale_px", &MoccdParams::robust_min_scale_px, 0.01, 100},
     {"min_radius", &MoccdParams::min_radius, 0.001, 0.5},
     {"max_radius", &MoccdParams::max_radius, 0.001, 0.5},
+    {"max_wrist_bend", &MoccdParams::max_wrist_bend, 0, 3.14159},
 };
 const IntParam kMoccdInts[] = {
     {"samples_per_camera", &MoccdParams::samples_per_camera, 4, capacity::kMaxSamplePoints},

@@ -140,3 +140,46 @@ TEST(LimbModel, OutlineDegeneratesWhenASegmentPointsAtTheCamera) {
   const Phi negative = make_phi(Vec3::Zero(), 0, 0, 0, 0, 0.05, -0.01);
   CHECK(limb_outline(negative, kPerson, Vec3(0.27, 0, 1), out) == Status::kDegenerate);
 }
+
+TEST(LimbModel, WristBendIsTheAngleBetweenTheAxes) {
+  const Vec3 p1(0.1, -0.2, 1.0);
+  DOUBLES_EQUAL(0, wrist_bend(make_phi(p1, 0.4, -1.0, 0.4, -1.0, 0.045, 0.04)), 1e-12);
+  DOUBLES_EQUAL(kPi / 2, wrist_bend(make_phi(p1, 0, 0, kPi / 2, 0, 0.045, 0.04)), 1e-12);
+  DOUBLES_EQUAL(0.7, wrist_bend(make_phi(p1, 0, 0.2, 0, 0.9, 0.045, 0.04)), 1e-12);
+}
+
+// Beyond the limit the hand turns towards the forearm in their common plane to exactly the limit;
+// the forearm, p1 and the radii stay; within the limit nothing changes.
+TEST(LimbModel, LimitWristBendTurnsTheHandInItsPlane) {
+  std::mt19937 rng(11);
+  const Real limit = 1.2;
+  int limited = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    const Phi before = random_phi(rng);
+    Phi after = before;
+    const bool changed = limit_wrist_bend(after, limit);
+    CHECK_EQUAL(wrist_bend(before) > limit, changed);
+    for (int i : {kP1x, kP1y, kP1z, kAlpha1, kBeta1, kR1, kR4}) DOUBLES_EQUAL(before(i), after(i), 0);
+    if (!changed) {
+      CHECK(after == before);
+      continue;
+    }
+    ++limited;
+    DOUBLES_EQUAL(limit, wrist_bend(after), 1e-9);
+    const Vec3 forearm = limb_direction(before(kAlpha1), before(kBeta1));
+    const Vec3 hand_before = limb_direction(before(kAlpha2), before(kBeta2));
+    const Vec3 hand_after = limb_direction(after(kAlpha2), after(kBeta2));
+    // Same plane, same side of the forearm.
+    DOUBLES_EQUAL(0, hand_after.dot(forearm.cross(hand_before).normalized()), 1e-9);
+    CHECK(hand_after.dot(hand_before - hand_before.dot(forearm) * forearm) > 0);
+  }
+  CHECK(limited > 100);  // the random poses bend beyond the limit often enough to test it
+}
+
+TEST(LimbModel, LimitWristBendOfAHandFoldedStraightBack) {
+  Phi phi = make_phi(Vec3(0, 0, 1), 0, 0, 0, kPi, 0.045, 0.04);  // hand along -x
+  DOUBLES_EQUAL(kPi, wrist_bend(phi), 1e-12);
+  CHECK(limit_wrist_bend(phi, 1.0));
+  DOUBLES_EQUAL(1.0, wrist_bend(phi), 1e-9);
+  CHECK(phi.allFinite());
+}

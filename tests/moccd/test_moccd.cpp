@@ -135,6 +135,29 @@ TEST(MoccdFit, CovarianceContractsAndStaysSymmetricPositive) {
   CHECK_TRUE(r.cov.trace() < 0.5 * test_prior_cov().trace());
 }
 
+// The truth bends its wrist by about 0.18 rad; with the range set below that the fit ends at the
+// edge of the range, started inside it or beyond it, and the default range leaves the truth be.
+TEST(MoccdFit, KeepsTheWristWithinItsAnatomicalRange) {
+  Scene scene;
+  const Real bend = wrist_bend(scene.truth);
+  CHECK_TRUE(bend > 0.15);
+  const MoccdResult& free_fit = scene.moccd.fit(scene.rig, scene.views.views, scene.truth, test_prior_cov());
+  CHECK_TRUE(free_fit.usable());
+  DOUBLES_EQUAL(bend, wrist_bend(free_fit.mean), 0.02);
+
+  MoccdParams narrow;
+  narrow.max_wrist_bend = 0.5 * bend;
+  Message error;
+  CHECK_TRUE(ok(scene.moccd.configure(narrow, scene.person, error)));
+  Phi folded = scene.truth;
+  folded[kAlpha2] += 2.5;  // far beyond any wrist
+  for (const Phi& start : {scene.truth, folded}) {
+    const MoccdResult& r = scene.moccd.fit(scene.rig, scene.views.views, start, test_prior_cov());
+    CHECK_TRUE(r.mean.allFinite());
+    CHECK_TRUE(wrist_bend(r.mean) <= narrow.max_wrist_bend + 1e-9);
+  }
+}
+
 TEST(MoccdFit, LeavesMissingCamerasOutAndSaysSo) {
   Scene scene;
   ImageView views[3] = {scene.views.views[0], ImageView{}, scene.views.views[2]};
