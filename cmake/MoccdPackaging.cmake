@@ -40,6 +40,9 @@ set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 # Named, not computed: dpkg-shlibdeps cannot see the arm64 libraries' symbols files from here.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
     "libc6 (>= 2.34), libstdc++6 (>= 12), libsodium23 (>= 1.0.18), libsystemd0, libyaml-cpp0.7, passwd")
+if(TARGET moccd_hal_libcamera)  # the daemon links it where it is built
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", libcamera0.0.3")
+endif()
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${PROJECT_SOURCE_DIR}/packaging/debian/postinst ${PROJECT_SOURCE_DIR}/packaging/debian/prerm
     ${PROJECT_SOURCE_DIR}/packaging/debian/postrm ${PROJECT_SOURCE_DIR}/packaging/debian/conffiles)

@@ -16,6 +16,10 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 work="$root/build/vm"
 checker="${1:-$root/build/host/src/tools/moccd-capture-check/moccd-capture-check}"
+# The daemon and the receiver come from the checker's build tree.
+tools=$(dirname "$(dirname "$checker")")
+trackd="$tools/moccd-trackd/moccd-trackd"
+recv="$tools/moccd-recv/moccd-recv"
 started=$(date +%s)
 
 say() { echo "vm-capture-test: $*"; }
@@ -98,12 +102,12 @@ vmlinuz="$kdir/root/boot/vmlinuz-$kver"
 moddir="$kdir/root/lib/modules/$kver"
 [ -f "$vmlinuz" ] || fail "no $vmlinuz in the package"
 
-if [ ! -x "$checker" ]; then
-  say "building moccd-capture-check"
+if [ ! -x "$checker" ] || [ ! -x "$trackd" ] || [ ! -x "$recv" ]; then
+  say "building moccd-capture-check, moccd-trackd and moccd-recv"
   cmake --preset host > /dev/null
-  cmake --build --preset host --target moccd-capture-check > /dev/null
+  cmake --build --preset host --target moccd-capture-check moccd-trackd moccd-recv > /dev/null
 fi
-[ -x "$checker" ] || fail "no checker binary at $checker"
+for tool in "$checker" "$trackd" "$recv"; do [ -x "$tool" ] || fail "no binary at $tool"; done
 
 if [ -n "$vimc_job" ]; then
   wait "$vimc_job" || { cat "$vdir/build.log"; vimc_job=""; fail "vimc does not build"; }
@@ -150,6 +154,10 @@ copy_libs() {
   done
 }
 copy_libs "$checker"
+cp "$trackd" "$rootfs/moccd-trackd"
+cp "$recv" "$rootfs/moccd-recv"
+copy_libs "$trackd"
+copy_libs "$recv"
 if [ -n "$vimc_ko" ]; then
   cp "$vimc_ko" "$rootfs/modules/vimc.ko"
   # libcamera's IPA modules (signed, loaded in-process), their proxies and data.
@@ -160,6 +168,77 @@ if [ -n "$vimc_ko" ]; then
   copy_libs "$ipa/ipa_vimc.so"
   copy_libs "$ipa/vimc_ipa_proxy"
 fi
+# The tracking daemon's files: a rig of three 320x180 cameras in a row looking along +z (vivid's
+# images are test patterns, so the geometry only has to be valid), the configuration the board
+# uses with VM sizes, and a stream key only root may read.
+mkdir -p "$rootfs/trackd"
+{
+  echo "version: 1"
+  echo "cameras:"
+  for c in 0 1 2; do
+    cat <<YAML
+  - name: cam$c
+    resolution: [320, 180]
+    intrinsics: [300.0, 300.0, 159.5, 89.5]
+    distortion: [0.0, 0.0, 0.0, 0.0, 0.0]
+    T_cam_world: [1, 0, 0, $(echo "0.2 0.0 -0.2" | cut -d' ' -f$((c + 1))),
+                  0, 1, 0, 0,
+                  0, 0, 1, 0,
+                  0, 0, 0, 1]
+YAML
+  done
+} > "$rootfs/trackd/rig.yaml"
+# daemon_config RIG CAMERA_MASK: the board's configuration but for the rig, the cameras used and
+# the health timing of a slow emulated CPU; the capture section follows.
+daemon_config() {
+  cat <<YAML
+version: 1
+rig_format: rig_yaml
+rig: $1
+person: {forearm_length: 0.27, hand_length: 0.19}
+initial_pose: [-0.2, 0.0, 1.2, 0.0, 0.0, 0.0, 0.0, 0.045, 0.042]
+tracker:
+  filters: [ca, cv, cp]
+  parallel_instances: true
+  camera_mask: $2
+output:
+  destination: 127.0.0.1:47800
+  key_file: /trackd/key
+health:
+  stall_timeout_ms: 5000   # one emulated CPU tracks a frame in well over the board's 500 ms
+  status_interval_ms: 200
+YAML
+}
+{
+  daemon_config /trackd/rig.yaml 7
+  cat <<'YAML'
+hal: v4l2
+v4l2:
+  devices: [/dev/video0, /dev/video1, /dev/video2]
+  width: 320
+  height: 180
+  fps: 5          # vivid runs free: at 5 fps its streams' phases lie well within half a period
+YAML
+} > "$rootfs/trackd/v4l2.yaml"
+# vimc through libcamera: one 600x480 camera (libcamera 0.0.3 lists one), its own one-camera rig.
+cat > "$rootfs/trackd/vimc-rig.yaml" <<'YAML'
+version: 1
+cameras:
+  - name: vimc
+    resolution: [600, 480]
+    intrinsics: [560.0, 560.0, 299.5, 239.5]
+    distortion: [0.0, 0.0, 0.0, 0.0, 0.0]
+    T_cam_world: [1, 0, 0, 0.2,
+                  0, 1, 0, 0,
+                  0, 0, 1, 0,
+                  0, 0, 0, 1]
+YAML
+{
+  daemon_config /trackd/vimc-rig.yaml 1
+  echo "hal: libcamera"
+  echo "libcamera: {cameras: [any], width: 600, height: 480}"
+} > "$rootfs/trackd/libcamera.yaml"
+(umask 077 && od -An -tx1 -N32 /dev/urandom | tr -d ' \n' > "$rootfs/trackd/key")
 cat > "$rootfs/init" <<'INIT'
 #!/bin/busybox sh
 /bin/busybox --install -s /bin
@@ -181,6 +260,56 @@ run_vivid() {
 }
 run_vivid 1 v4l2-single
 run_vivid 2 v4l2-multi --multiplanar
+# The daemon as on the board (hal v4l2, single-planar vivid), its stream verified by moccd-recv;
+# half-way camera 1 is unplugged (vivid's Disconnect) and must come back while the daemon runs.
+tracked() { sed -n 's/.* tracked=\([0-9]*\) .*/\1/p' "$1" | tail -n 1; }
+wait_tracked() {  # LOG PID COUNT SECONDS
+  n=0
+  while :; do
+    t=$(tracked "$1")
+    [ "${t:-0}" -lt "$3" ] || return 0
+    kill -0 "$2" 2> /dev/null || return 1
+    [ $n -lt $(($4 * 10)) ] || return 1
+    sleep 0.1; n=$((n + 1))
+  done
+}
+run_trackd() {  # LABEL CONFIG FRAMES [DEVICE CONTROL VALUE: a fault after FRAMES frames]
+  label=$1; config=$2; frames=$3; shift 3
+  /moccd-recv --key /trackd/key --port 47800 --until-shutdown --quiet --idle-ms 30000 \
+    --csv /tmp/$label.csv 2> /tmp/$label.recv &
+  recv=$!
+  n=0
+  while ! grep -q listening /tmp/$label.recv 2> /dev/null && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
+  t0=$(cut -d' ' -f1 /proc/uptime)
+  /moccd-trackd --config $config 2> /tmp/$label.log &
+  pid=$!
+  wait_tracked /tmp/$label.log $pid $frames 60 || echo "$label: not $frames frames within 60 s"
+  if [ $# -gt 0 ]; then
+    /moccd-capture-check control "$@" | sed "s/^/$label fault: /"
+    fault_at=$(tracked /tmp/$label.log)
+    wait_tracked /tmp/$label.log $pid $((fault_at + frames)) 60 ||
+      echo "$label: not $frames frames after the fault within 60 s"
+    echo "$label fault_at_tracked=$fault_at"
+  fi
+  kill -TERM $pid
+  wait $pid
+  status=$?
+  t1=$(cut -d' ' -f1 /proc/uptime)
+  wait $recv
+  grep -v '^moccd-trackd: frames=' /tmp/$label.log | sed "s/^/$label daemon: /" | head -n 20
+  sed "s/^/$label recv: /" /tmp/$label.recv
+  echo "MOCCD_VM_CSV_BEGIN $label"
+  cut -d, -f2,3,6,7,8,36,39,40 /tmp/$label.csv
+  echo "MOCCD_VM_CSV_END $label"
+  echo "MOCCD_VM_TRACKD $label exit=$status seconds=$(echo "$t0 $t1" | awk '{printf "%.1f", $2 - $1}')"
+}
+ip link set lo up
+insmod /modules/vivid.ko n_devs=3 node_types=0x1,0x1,0x1 multiplanar=1,1,1 ||
+  echo "MOCCD_VM_RESULT trackd-v4l2 FAIL insmod vivid"
+n=0
+while [ ! -e /dev/video2 ] && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
+run_trackd trackd-v4l2 /trackd/v4l2.yaml 5 /dev/video1 Disconnect 1
+rmmod vivid
 if [ -f /modules/vimc.ko ]; then
   insmod /modules/vimc.ko || echo "MOCCD_VM_RESULT libcamera-vimc FAIL insmod vimc"
   n=0
@@ -190,7 +319,9 @@ if [ -f /modules/vimc.ko ]; then
   for node in /sys/class/video4linux/* /sys/bus/media/devices/*; do
     [ -f "$node/dev" ] && echo "I:1" > "/run/udev/data/c$(cat "$node/dev")"
   done
-  LIBCAMERA_LOG_LEVELS=$(cat /libcamera-log-levels) /moccd-capture-check libcamera --label libcamera-vimc
+  export LIBCAMERA_LOG_LEVELS=$(cat /libcamera-log-levels)
+  run_trackd trackd-libcamera /trackd/libcamera.yaml 5
+  /moccd-capture-check libcamera --label libcamera-vimc
 fi
 echo MOCCD_VM_DONE
 poweroff -f
@@ -212,7 +343,7 @@ timeout --kill-after=5 240 qemu-system-x86_64 -m 512 -smp 1 -nographic -no-reboo
 qemu_status=$?
 set -e
 finished=$(date +%s)
-tr -d '\r' < "$log" | grep -E '^(camera |libcamera |refused |unplug |fatal |check failed|MOCCD_VM_)' || true
+tr -d '\r' < "$log" | grep -E '^(camera |libcamera |refused |unplug |fatal |check failed|MOCCD_VM_(RESULT|TRACKD|DONE)|trackd-[a-z0-9]* (fault|daemon|recv)|trackd-[a-z0-9]*: )' || true
 
 status=0
 [ $qemu_status -eq 0 ] || { say "qemu exited with $qemu_status"; status=1; }
@@ -229,6 +360,62 @@ for label in "${labels[@]}"; do
   esac
 done
 if tr -d '\r' < "$log" | grep -q "^MOCCD_VM_RESULT insmod"; then status=1; fi
+
+# The daemon's runs, from its summary, the receiver's summary and the stream (CSV columns: sequence,
+# frame, state, pose_valid, alert, confirmation, camera_mask, cameras_used): exit 0 on SIGTERM, at
+# least FRAMES tracked (twice that with a fault), every datagram verified, gap-free and counted
+# (poses + alerts + the shutdown datagram), no valid pose on vivid's test pattern, the shutdown
+# datagram last; with a fault a camera_lost alert, then sets with every camera again.
+console_text=$(tr -d '\r' < "$log")
+field() { { grep -o " $2=[0-9]*" <<< "$1" || true; } | head -n 1 | cut -d= -f2; }
+check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT(0|1)
+  local label=$1 frames=$2 full_mask=$3 fault=$4
+  local result summary received csv problems=()
+  result=$(grep "^MOCCD_VM_TRACKD $label " <<< "$console_text" | tail -n 1)
+  summary=$(grep "^$label daemon: moccd-trackd: summary:" <<< "$console_text" | tail -n 1)
+  received=$(grep "^$label recv: moccd-recv: accepted=" <<< "$console_text" | tail -n 1)
+  csv=$(sed -n "/^MOCCD_VM_CSV_BEGIN $label\$/,/^MOCCD_VM_CSV_END $label\$/p" <<< "$console_text" |
+    sed '1,2d;$d')
+  if [ -z "$result" ] || [ -z "$summary" ] || [ -z "$received" ]; then
+    say "no complete result for $label"
+    return 1
+  fi
+  local tracked published alerts sequence accepted rows valid
+  tracked=$(field "$summary" tracked)
+  published=$(field "$summary" published)
+  alerts=$(field "$summary" alerts)
+  sequence=$(field "$summary" last_sequence)
+  accepted=$(field "$received" accepted)
+  rows=$(grep -c . <<< "$csv" || true)
+  valid=$(awk -F, '$4 == 1' <<< "$csv" | grep -c . || true)
+  [ "$(field "$result" exit)" = 0 ] || problems+=("exit status $(field "$result" exit) on SIGTERM")
+  local want=$frames
+  [ "$fault" = 0 ] || want=$((2 * frames))
+  [ "${tracked:-0}" -ge "$want" ] || problems+=("tracked ${tracked:-0} < $want")
+  [ "$(field "$received" rejected)" = 0 ] || problems+=("the receiver rejected datagrams")
+  [ "$(field "$received" gaps)" = 0 ] || problems+=("sequence gaps")
+  [ "$accepted" = "$sequence" ] || problems+=("accepted $accepted, the daemon sent $sequence")
+  [ "$sequence" = $((${published:-0} + ${alerts:-0} + 1)) ] ||
+    problems+=("$sequence datagrams != $published poses + $alerts alerts + shutdown")
+  [ "$rows" = "$accepted" ] || problems+=("csv rows $rows != accepted $accepted")
+  [ "$valid" = 0 ] || problems+=("$valid valid poses on a test pattern")
+  [ "$(tail -n 1 <<< "$csv" | cut -d, -f5)" = shutdown ] || problems+=("last datagram not shutdown")
+  if [ "$fault" = 1 ]; then
+    awk -F, -v full="$full_mask" '
+      $5 == "camera_lost" { lost = NR }
+      $5 == "none" && $7 == full && lost && NR > lost { back = 1 }
+      END { exit !(lost && back) }' <<< "$csv" || problems+=("no camera_lost alert, then every camera back")
+  fi
+  say "$label: tracked=$tracked published=$published alerts=$alerts datagrams=$sequence" \
+    "accepted=$accepted valid=$valid $(grep -o 'seconds=[0-9.]*' <<< "$result")"
+  if [ ${#problems[@]} -gt 0 ]; then
+    local p
+    for p in "${problems[@]}"; do say "$label: $p"; done
+    return 1
+  fi
+}
+check_trackd trackd-v4l2 5 7 1 || status=1
+[ $with_libcamera -eq 0 ] || check_trackd trackd-libcamera 5 1 0 || status=1
 say "prepare $((prepared - started)) s, VM $((finished - prepared)) s"
 if [ $status -eq 0 ]; then say "passed"; else say "FAILED (console log: $log)"; fi
 exit $status

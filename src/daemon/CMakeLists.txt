@@ -7,3 +7,6 @@ moccd_folder_library(moccd_daemon ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${SYSTEMD_LIBRARY} yaml-cpp)
 target_include_directories(moccd_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(moccd_daemon PRIVATE ${SYSTEMD_INCLUDE_DIR})
+# hal: libcamera where the backend is built (hal/ is configured after src/: generator expression).
+target_compile_definitions(moccd_daemon PRIVATE
+  $<$<TARGET_EXISTS:moccd_hal_libcamera>:MOCCD_HAVE_LIBCAMERA=1>)

@@ -304,7 +304,28 @@ void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
       c.v4l2.interval_denominator = static_cast<std::uint32_t>(r.integer(v["fps"], "v4l2.fps", 1, 240));
     }
   }
-  if (root["libcamera"]) r.fail("libcamera", "this build has no libcamera backend");
+  if (const YAML::Node l = root["libcamera"]) {
+    r.known_keys(l, "libcamera", {"cameras", "width", "height", "fps"});
+    const YAML::Node ids = l["cameras"];
+    if (!ids || !ids.IsSequence() || ids.size() < 1 || ids.size() > static_cast<std::size_t>(capacity::kMaxCameras))
+      r.fail("libcamera.cameras", "must be a list of 1 to 3 camera ids (any: the next camera libcamera lists)");
+    c.libcamera.camera_count = static_cast<int>(ids.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      char* id = c.libcamera.camera_ids[i];
+      r.path(ids[i], "libcamera.cameras", id, sizeof c.libcamera.camera_ids[i]);
+      if (std::strcmp(id, "any") == 0) id[0] = '\0';
+    }
+    const int width = l["width"] ? r.integer(l["width"], "libcamera.width", 16, capacity::kMaxImageWidth) : 0;
+    const int height = l["height"] ? r.integer(l["height"], "libcamera.height", 16, capacity::kMaxImageHeight) : 0;
+    if ((width == 0) != (height == 0)) r.fail("libcamera.width", "width and height go together");
+    c.libcamera.width = width;
+    c.libcamera.height = height;
+    if (l["fps"]) {
+      c.libcamera.interval_numerator = 1;
+      c.libcamera.interval_denominator = static_cast<std::uint32_t>(r.integer(l["fps"], "libcamera.fps", 1, 240));
+    }
+    c.have_libcamera = true;
+  }
   if (const YAML::Node f = root["rig_format"]) {
     const std::string v = r.text(f, "rig_format");
     if (v == "rig_yaml") c.rig_format = RigFormat::kRigYaml;
@@ -431,8 +452,16 @@ Status validate_daemon_config(const DaemonConfig& c, bool replay, Message& error
       }
       return Status::kOk;  // the sequence brings its own rig, person and initial pose
     case HalKind::kLibcamera:
+#ifdef MOCCD_HAVE_LIBCAMERA
+      if (!c.have_libcamera) {
+        error.set("config: libcamera.cameras: hal libcamera needs the cameras");
+        return Status::kInvalidArgument;
+      }
+      break;
+#else
       error.set("config: hal: this build has no libcamera backend");
       return Status::kUnsupported;
+#endif
     case HalKind::kV4l2:
       if (c.v4l2.cameras[0].device[0] == '\0') {
         error.set("config: v4l2.devices: hal v4l2 needs the camera devices");

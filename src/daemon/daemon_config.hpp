@@ -10,6 +10,7 @@
 #include "moccd/tracker.hpp"
 #include "moccd/types.hpp"
 #include "file/fault_plan.hpp"
+#include "libcamera/libcamera_capture.hpp"
 #include "v4l2/v4l2_capture.hpp"
 
 namespace moccd {
@@ -45,6 +46,10 @@ struct DaemonConfig {
 
   // hal: v4l2 (devices, size, rate; the rest keeps the backend's defaults)
   hal::V4l2CaptureConfig v4l2;
+
+  // hal: libcamera (camera ids, size, rate), where the build has the libcamera backend
+  bool have_libcamera = false;
+  hal::LibcameraCaptureConfig libcamera;
 
   // The sensor head's calibration and person; a replay takes them from the sequence instead.
   RigFormat rig_format = RigFormat::kRigYaml;

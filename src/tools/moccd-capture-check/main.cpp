@@ -2,9 +2,13 @@
 // "MOCCD_VM_RESULT <label> PASS|FAIL ..." that the VM test reads from the console.
 //   moccd-capture-check v4l2 [--multiplanar] [--label L] DEV0 DEV1 DEV2
 //   moccd-capture-check libcamera [--label L]
+//   moccd-capture-check control DEVICE NAME VALUE   sets one control by name (vivid's error
+//                                                   injection while another program streams)
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
+#include "device_controls.hpp"
 #include "v4l2_check.hpp"
 #ifdef MOCCD_HAVE_LIBCAMERA
 #include "with_libcamera/libcamera_check.hpp"
@@ -12,9 +16,21 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s v4l2 [--multiplanar] [--label L] DEV0 DEV1 DEV2 | libcamera\n",
+    std::fprintf(stderr,
+                 "usage: %s v4l2 [--multiplanar] [--label L] DEV0 DEV1 DEV2 | libcamera |\n"
+                 "       control DEVICE NAME VALUE\n",
                  argv[0]);
     return 2;
+  }
+  if (std::strcmp(argv[1], "control") == 0) {
+    if (argc != 5) {
+      std::fprintf(stderr, "usage: %s control DEVICE NAME VALUE\n", argv[0]);
+      return 2;
+    }
+    moccd::tools::DeviceControls controls(argv[2]);
+    const bool set = controls.set(argv[3], static_cast<std::int32_t>(std::atoi(argv[4])));
+    std::printf("control %s '%s' = %s: %s\n", argv[2], argv[3], argv[4], set ? "set" : "FAILED");
+    return set ? 0 : 1;
   }
   const char* label = argv[1];
   bool multiplanar = false;

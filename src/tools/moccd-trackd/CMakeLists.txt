@@ -2,7 +2,11 @@
 if(NOT TARGET moccd_daemon)
   return()
 endif()
-moccd_folder_executable(${CMAKE_CURRENT_SOURCE_DIR} LIBS moccd_daemon)
+# hal: libcamera where the backend is built (hal/ is configured after src/: generator expressions).
+moccd_folder_executable(${CMAKE_CURRENT_SOURCE_DIR} LIBS moccd_daemon
+                        $<TARGET_NAME_IF_EXISTS:moccd_hal_libcamera>)
+target_compile_definitions(moccd-trackd PRIVATE
+  $<$<TARGET_EXISTS:moccd_hal_libcamera>:MOCCD_HAVE_LIBCAMERA=1>)
 
 # End-to-end tests (tests/daemon_e2e, shell scripts over 127.0.0.1): on the host the daemon against
 # the receiver; in the aarch64 build the package through scripts/flash.sh into a root file system,

@@ -1,6 +1,7 @@
-// moccd-trackd: the sensor head's tracking daemon. Captures (file HAL, V4L2), tracks, and
-// publishes the authenticated pose stream; systemd readiness, watchdog and status; a status line
-// per interval on stderr (the journal under systemd); clean stop on SIGTERM and SIGINT.
+// moccd-trackd: the sensor head's tracking daemon. Captures (file HAL, V4L2, libcamera where
+// built), tracks, and publishes the authenticated pose stream; systemd readiness, watchdog and
+// status; a status line per interval on stderr (the journal under systemd); clean stop on SIGTERM
+// and SIGINT.
 //
 //   moccd-trackd --replay SEQUENCE_DIR [--config FILE] [--key FILE] [--destination ADDR:PORT]
 //   moccd-trackd --config FILE [--key FILE] [--destination ADDR:PORT]
@@ -23,6 +24,9 @@
 #include "moccd/io/rig_io.hpp"
 #include "moccd/pose_stream.hpp"
 #include "v4l2/v4l2_capture.hpp"
+#ifdef MOCCD_HAVE_LIBCAMERA
+#include "libcamera/libcamera_capture.hpp"
+#endif
 
 namespace {
 
@@ -157,8 +161,12 @@ int main(int argc, char** argv) {
       }
     }
     if (!ok(rig_status)) return fail("rig", why.c_str());
-    source = std::make_unique<hal::V4l2Capture>(config->v4l2);
-    live_timestamps = true;  // V4L2 timestamps are CLOCK_MONOTONIC
+#ifdef MOCCD_HAVE_LIBCAMERA
+    if (config->hal == HalKind::kLibcamera)
+      source = std::make_unique<hal::LibcameraCapture>(config->libcamera);
+#endif
+    if (!source) source = std::make_unique<hal::V4l2Capture>(config->v4l2);
+    live_timestamps = true;  // V4L2 timestamps and libcamera's SensorTimestamp are CLOCK_MONOTONIC
   }
 
   std::uint64_t session = 0;
