@@ -4,8 +4,9 @@
 # Units: metres, radians, milliseconds where the key says _ms.
 version: 1
 
-# Capture backend: file (replay a recorded sequence), v4l2 (the cameras), libcamera (not in this
-# build). `moccd-trackd --replay DIR` forces file and takes rig, person and initial pose from DIR.
+# Capture backend: file (replay a recorded sequence), v4l2 (the cameras), libcamera (the cameras
+# through libcamera; only in builds with libcamera-dev, others refuse it at start).
+# `moccd-trackd --replay DIR` forces file and takes rig, person and initial pose from DIR.
 hal: v4l2
 
 v4l2:
@@ -13,6 +14,13 @@ v4l2:
   width: 640            # omit width and height to keep the devices' current size
   height: 480
   fps: 30               # frame interval requested from every camera
+
+libcamera:
+  cameras: [any, any, any]   # libcamera camera ids in rig order ('cam --list' shows them);
+                             # any: the next camera libcamera lists
+  width: 640            # omit width and height for the pipeline's default size
+  height: 480
+  fps: 30               # through FrameDurationLimits, where the camera has that control
 
 file:
   sequence: /var/lib/moccd/sequences/s01   # a folder in the sequence format (dataset-format.md)

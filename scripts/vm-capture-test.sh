@@ -156,10 +156,12 @@ copy_libs() {
 copy_libs "$checker"
 cp "$trackd" "$rootfs/moccd-trackd"
 cp "$recv" "$rootfs/moccd-recv"
+# Debug symbols are no use in the VM and only make the image larger and slower to pack.
+strip --strip-unneeded "$rootfs"/moccd-*
 copy_libs "$trackd"
 copy_libs "$recv"
 if [ -n "$vimc_ko" ]; then
-  cp "$vimc_ko" "$rootfs/modules/vimc.ko"
+  strip --strip-debug -o "$rootfs/modules/vimc.ko" "$vimc_ko"
   # libcamera's IPA modules (signed, loaded in-process), their proxies and data.
   ipa=/usr/lib/x86_64-linux-gnu/libcamera
   mkdir -p "$rootfs$ipa" "$rootfs/usr/share"
@@ -201,6 +203,7 @@ tracker:
   filters: [ca, cv, cp]
   parallel_instances: true
   camera_mask: $2
+  moccd: {samples_per_camera: 24, max_iterations: 8}   # less work a frame for the emulated CPU
 output:
   destination: 127.0.0.1:47800
   key_file: /trackd/key
@@ -246,6 +249,8 @@ export PATH=/bin
 mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
+stage() { echo "MOCCD_VM_STAGE $1 $(cut -d' ' -f1 /proc/uptime)"; }  # seconds since boot
+stage boot
 for m in $(cat /modules/order); do
   [ "$m" = vivid ] || insmod /modules/$m.ko || echo "MOCCD_VM_RESULT insmod-$m FAIL"
 done
@@ -259,7 +264,9 @@ run_vivid() {
   rmmod vivid
 }
 run_vivid 1 v4l2-single
+stage v4l2-single
 run_vivid 2 v4l2-multi --multiplanar
+stage v4l2-multi
 # The daemon as on the board (hal v4l2, single-planar vivid), its stream verified by moccd-recv;
 # half-way camera 1 is unplugged (vivid's Disconnect) and must come back while the daemon runs.
 tracked() { sed -n 's/.* tracked=\([0-9]*\) .*/\1/p' "$1" | tail -n 1; }
@@ -310,6 +317,7 @@ n=0
 while [ ! -e /dev/video2 ] && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
 run_trackd trackd-v4l2 /trackd/v4l2.yaml 5 /dev/video1 Disconnect 1
 rmmod vivid
+stage trackd-v4l2
 if [ -f /modules/vimc.ko ]; then
   insmod /modules/vimc.ko || echo "MOCCD_VM_RESULT libcamera-vimc FAIL insmod vimc"
   n=0
@@ -320,8 +328,16 @@ if [ -f /modules/vimc.ko ]; then
     [ -f "$node/dev" ] && echo "I:1" > "/run/udev/data/c$(cat "$node/dev")"
   done
   export LIBCAMERA_LOG_LEVELS=$(cat /libcamera-log-levels)
+  stage vimc-load
   run_trackd trackd-libcamera /trackd/libcamera.yaml 5
+  stage trackd-libcamera
   /moccd-capture-check libcamera --label libcamera-vimc
+  stage libcamera-vimc
+  # vimc removed under libcamera (its platform device unbound), last: vimc stays gone.
+  timeout -s KILL 30 /moccd-capture-check libcamera --label libcamera-unplug \
+    --unplug /sys/bus/platform/drivers/vimc/unbind=vimc.0 ||
+    echo "libcamera-unplug: exit status $?"
+  stage libcamera-unplug
 fi
 echo MOCCD_VM_DONE
 poweroff -f
@@ -343,16 +359,16 @@ timeout --kill-after=5 240 qemu-system-x86_64 -m 512 -smp 1 -nographic -no-reboo
 qemu_status=$?
 set -e
 finished=$(date +%s)
-tr -d '\r' < "$log" | grep -E '^(camera |libcamera |refused |unplug |fatal |check failed|MOCCD_VM_(RESULT|TRACKD|DONE)|trackd-[a-z0-9]* (fault|daemon|recv)|trackd-[a-z0-9]*: )' || true
+tr -d '\r' < "$log" | grep -E '^(camera |libcamera |libcamera-unplug|refused |unplug |fatal |silent |check failed|MOCCD_VM_(RESULT|TRACKD|DONE)|trackd-[a-z0-9]* (fault|daemon|recv)|trackd-[a-z0-9]*: )' || true
 
 status=0
 [ $qemu_status -eq 0 ] || { say "qemu exited with $qemu_status"; status=1; }
 grep -q MOCCD_VM_DONE "$log" || { say "the VM did not finish its script"; status=1; }
 labels=(v4l2-single v4l2-multi)
-[ $with_libcamera -eq 0 ] || labels+=(libcamera-vimc)
+[ $with_libcamera -eq 0 ] || labels+=(libcamera-vimc libcamera-unplug)
 [ $with_libcamera -eq 1 ] || say "libcamera backend not built (no libcamera-dev): vimc part skipped"
 for label in "${labels[@]}"; do
-  line=$(tr -d '\r' < "$log" | grep "^MOCCD_VM_RESULT $label " | tail -n 1)
+  line=$(tr -d '\r' < "$log" | { grep "^MOCCD_VM_RESULT $label " || true; } | tail -n 1)
   case "$line" in
     *" PASS "*) ;;
     "") say "no result for $label"; status=1 ;;
@@ -414,8 +430,21 @@ check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT(0|1)
     return 1
   fi
 }
+# After vimc's removal libcamera 0.0.3 aborts in Camera::stop() (an assertion in its pipeline
+# handler): said, not failed, since the backend has reported the loss by then.
+if [ $with_libcamera -eq 1 ] && ! grep -q "^libcamera stopped after the unplug" <<< "$console_text"; then
+  if grep -q 'assertion "data->queuedRequests_.empty()" failed in stop()' <<< "$console_text"; then
+    say "libcamera-unplug: libcamera 0.0.3 aborted in Camera::stop() after the removal (known)"
+  else
+    say "libcamera-unplug: stop() after the removal neither returned nor hit the known abort"
+    status=1
+  fi
+fi
 check_trackd trackd-v4l2 5 7 1 || status=1
 [ $with_libcamera -eq 0 ] || check_trackd trackd-libcamera 5 1 0 || status=1
+# Where the VM's time went: each stage's seconds, from the marks the VM printed.
+say "stages (s): $(grep '^MOCCD_VM_STAGE ' <<< "$console_text" |
+  awk '{ printf "%s%s=%.1f", sep, $2, $3 - last; sep = " "; last = $3 }')"
 say "prepare $((prepared - started)) s, VM $((finished - prepared)) s"
 if [ $status -eq 0 ]; then say "passed"; else say "FAILED (console log: $log)"; fi
 exit $status

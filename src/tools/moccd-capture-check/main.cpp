@@ -1,7 +1,8 @@
 // moccd-capture-check: runs a capture backend against real devices and prints one line
 // "MOCCD_VM_RESULT <label> PASS|FAIL ..." that the VM test reads from the console.
 //   moccd-capture-check v4l2 [--multiplanar] [--label L] DEV0 DEV1 DEV2
-//   moccd-capture-check libcamera [--label L]
+//   moccd-capture-check libcamera [--label L] [--unplug FILE=VALUE]   (after 5 sets, writes VALUE
+//                                    into FILE, e.g. a sysfs unbind, and expects the loss reported)
 //   moccd-capture-check control DEVICE NAME VALUE   sets one control by name (vivid's error
 //                                                   injection while another program streams)
 #include <cstdio>
@@ -17,8 +18,8 @@
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
-                 "usage: %s v4l2 [--multiplanar] [--label L] DEV0 DEV1 DEV2 | libcamera |\n"
-                 "       control DEVICE NAME VALUE\n",
+                 "usage: %s v4l2 [--multiplanar] [--label L] DEV0 DEV1 DEV2 |\n"
+                 "       libcamera [--label L] [--unplug FILE=VALUE] | control DEVICE NAME VALUE\n",
                  argv[0]);
     return 2;
   }
@@ -34,11 +35,14 @@ int main(int argc, char** argv) {
   }
   const char* label = argv[1];
   bool multiplanar = false;
+  const char* unplug = nullptr;
   const char* devices[3] = {nullptr, nullptr, nullptr};
   int device_count = 0;
   for (int i = 2; i < argc; ++i) {
     if (std::strcmp(argv[i], "--multiplanar") == 0) {
       multiplanar = true;
+    } else if (std::strcmp(argv[i], "--unplug") == 0 && i + 1 < argc) {
+      unplug = argv[++i];
     } else if (std::strcmp(argv[i], "--label") == 0 && i + 1 < argc) {
       label = argv[++i];
     } else if (device_count < 3) {
@@ -53,8 +57,10 @@ int main(int argc, char** argv) {
     return moccd::tools::run_v4l2_check(options);
   }
 #ifdef MOCCD_HAVE_LIBCAMERA
-  if (std::strcmp(argv[1], "libcamera") == 0) return moccd::tools::run_libcamera_check(label, 20);
+  if (std::strcmp(argv[1], "libcamera") == 0)
+    return moccd::tools::run_libcamera_check(label, unplug != nullptr ? 5 : 20, unplug);
 #endif
+  (void)unplug;  // libcamera only
   std::printf("MOCCD_VM_RESULT %s FAIL backend not built in\n", label);
   return 2;
 }

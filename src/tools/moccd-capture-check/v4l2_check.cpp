@@ -264,7 +264,52 @@ int run_v4l2_check(const V4l2CheckOptions& options) {
   const long fatal_back_ms = wait_for_full_set(capture, 5000);
   log.expect(fatal_back_ms >= 0, "fatal error: camera 0 not back within 5 s");
 
-  // 5. After the faults, steady streaming again.
+  // 5. Camera 2 falls silent (vivid keeps every buffer): a timeout naming it after
+  // camera_timeout_ms while the others go on; it resumes once frames come again.
+  DeviceControls silent(options.devices[2]);
+  log.expect(silent.set("Percentage of Dropped Buffers", 100), "cannot silence camera 2");
+  const std::uint64_t silent_ns = monotonic_ns();
+  status = wait_for_fault(capture, 40);
+  const long timeout_ms = static_cast<long>((monotonic_ns() - silent_ns) / 1000000ull);
+  log.expect(status == Status::kTimeout, "silent camera: got %s", status_name(status));
+  log.expect(std::strstr(capture.last_error().c_str(), options.devices[2]) != nullptr,
+             "silent camera: message '%s' lacks the device", capture.last_error().c_str());
+  // The timeout runs from camera 2's last frame, which may come up to a frame before the control.
+  log.expect(timeout_ms >= config.camera_timeout_ms - 200 && timeout_ms < config.camera_timeout_ms + 1000,
+             "silent camera: reported after %ld ms, timeout %d ms", timeout_ms, config.camera_timeout_ms);
+  std::printf("silent camera reported after %ld ms: %s: %s\n", timeout_ms, status_name(status),
+              capture.last_error().c_str());
+  silent.set("Percentage of Dropped Buffers", 0);
+  silent.close();
+  const long silent_back_ms = wait_for_full_set(capture, 5000);
+  log.expect(silent_back_ms >= 0, "silent camera: camera 2 not back within 5 s");
+
+  // 6. A reopen that fails: camera 0's next VIDIOC_STREAMON is refused, then a fatal error closes
+  // it; the first reopen fails quietly, a later one brings it back (so not before two intervals).
+  DeviceControls refuse(options.devices[0]);
+  log.expect(refuse.set("Inject VIDIOC_STREAMON Error", 1), "cannot inject a STREAMON error");
+  log.expect(refuse.set("Inject Fatal Streaming Error", 1), "cannot inject vivid's fatal error");
+  refuse.close();
+  status = wait_for_fault(capture, 20);
+  log.expect(status == Status::kIoError, "failed reopen: got %s", status_name(status));
+  const long retry_back_ms = wait_for_full_set(capture, 5000);
+  log.expect(retry_back_ms >= 2 * config.reopen_interval_ms,
+             "failed reopen: camera 0 back after %ld ms, before a second attempt", retry_back_ms);
+
+  // 7. A requeue the driver refuses (VIDIOC_QBUF fails on camera 2): an I/O error naming the
+  // device and the call, then the camera reopened.
+  DeviceControls qbuf(options.devices[2]);
+  log.expect(qbuf.set("Inject VIDIOC_QBUF Error", 1), "cannot inject a QBUF error");
+  qbuf.close();
+  status = wait_for_fault(capture, 20);
+  log.expect(status == Status::kIoError && std::strstr(capture.last_error().c_str(), "VIDIOC_QBUF") &&
+                 std::strstr(capture.last_error().c_str(), options.devices[2]),
+             "refused requeue: got %s: %s", status_name(status), capture.last_error().c_str());
+  std::printf("refused requeue reported: %s: %s\n", status_name(status), capture.last_error().c_str());
+  const long qbuf_back_ms = wait_for_full_set(capture, 5000);
+  log.expect(qbuf_back_ms >= 0, "refused requeue: camera 2 not back within 5 s");
+
+  // 8. After the faults, steady streaming again.
   // vivid's first frames after a STREAMON come irregularly under emulation: let them pass.
   Tally settle;
   capture_sets(capture, 10, settle, log);
@@ -280,12 +325,14 @@ int run_v4l2_check(const V4l2CheckOptions& options) {
   std::printf(
       "MOCCD_VM_RESULT %s %s start_ms=%.1f sets=%llu full_steady=%d/%d rate=%.1f/s "
       "max_skew_us=%lld drops_seen=%llu drops_counted=%llu errors=%llu unplug_back_ms=%ld "
-      "fatal_back_ms=%ld heap_steady=%llu heap_faults=%llu%s%s\n",
+      "fatal_back_ms=%ld timeout_ms=%ld silent_back_ms=%ld retry_back_ms=%ld qbuf_back_ms=%ld "
+      "heap_steady=%llu heap_faults=%llu%s%s\n",
       options.label, log.failures() == 0 ? "PASS" : "FAIL", start_ms,
       static_cast<unsigned long long>(stats.sets_delivered), steady.full, steady.sets,
       steady.sets / seconds, static_cast<long long>(steady.max_skew_ns / 1000),
       static_cast<unsigned long long>(dropping.gaps[2]), static_cast<unsigned long long>(dropped),
-      static_cast<unsigned long long>(stats.errors), unplug_back_ms, fatal_back_ms,
+      static_cast<unsigned long long>(stats.errors), unplug_back_ms, fatal_back_ms, timeout_ms,
+      silent_back_ms, retry_back_ms, qbuf_back_ms,
       static_cast<unsigned long long>(steady_allocations),
       static_cast<unsigned long long>(fault_allocations), log.failures() == 0 ? "" : " first_failure=", log.first());
   return log.failures() == 0 ? 0 : 1;

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <string>
 
 #include "../check_log.hpp"
 #include "heap_counter.hpp"
@@ -19,9 +21,20 @@ std::uint64_t monotonic_ns() {
   return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(t.tv_nsec);
 }
 
+// Writes VALUE into FILE for "FILE=VALUE".
+bool write_setting(const char* setting) {
+  const char* eq = std::strchr(setting, '=');
+  if (eq == nullptr) return false;
+  const std::string file(setting, eq);
+  FILE* f = std::fopen(file.c_str(), "w");
+  if (f == nullptr) return false;
+  const bool written = std::fputs(eq + 1, f) >= 0;
+  return std::fclose(f) == 0 && written;
+}
+
 }  // namespace
 
-int run_libcamera_check(const char* label, int sets) {
+int run_libcamera_check(const char* label, int sets, const char* unplug) {
   CheckLog log;
   hal::LibcameraCaptureConfig config;
   config.camera_count = 1;  // vimc gives libcamera 0.0.3 one camera
@@ -84,14 +97,62 @@ int run_libcamera_check(const char* label, int sets) {
   const std::uint64_t allocations = heap.allocations();
   const double seconds = static_cast<double>(monotonic_ns() - t0) / 1e9;
   log.expect(got == sets, "%d of %d sets", got, sets);
-  capture.stop();
+
+  // The camera removed under libcamera: without udev (as here) libcamera hears of no hot-unplug,
+  // so Camera::disconnected never comes and no request completes: the backend's per-camera
+  // timeout must say so, naming the camera.
+  long unplug_ms = -1;
+  if (unplug != nullptr) {
+    log.expect(write_setting(unplug), "cannot write %s", unplug);
+    const std::uint64_t t_unplug = monotonic_ns();
+    for (int i = 0; i < 50; ++i) {
+      const hal::FrameSet* set = nullptr;
+      status = capture.acquire(&set, 500);
+      if (status == Status::kOk) {
+        capture.release(set);
+        continue;
+      }
+      if (status != Status::kTimeout ||
+          std::strstr(capture.last_error().c_str(), "no frame set within") == nullptr)
+        break;  // the acquire's own wait, not a camera fault: wait on
+    }
+    unplug_ms = static_cast<long>((monotonic_ns() - t_unplug) / 1000000ull);
+    log.expect(status == Status::kTimeout || status == Status::kDeviceLost, "unplug: got %s: %s",
+               status_name(status), capture.last_error().c_str());
+    log.expect(std::strstr(capture.last_error().c_str(), capture.camera_id(0)) != nullptr,
+               "unplug: message '%s' lacks the camera", capture.last_error().c_str());
+    log.expect(unplug_ms <= config.camera_timeout_ms + 1000, "unplug: reported after %ld ms",
+               unplug_ms);
+    std::printf("libcamera unplug reported after %ld ms: %s: %s\n", unplug_ms, status_name(status),
+                capture.last_error().c_str());
+  }
   const hal::CaptureStats stats = capture.stats();
-  std::printf(
-      "MOCCD_VM_RESULT %s %s start_ms=%.1f sets=%d rate=%.1f/s dropped=%llu heap_per_set=%.1f%s%s\n",
-      label, log.failures() == 0 ? "PASS" : "FAIL", start_ms, got, got / seconds,
-      static_cast<unsigned long long>(stats.frames_dropped),
-      got > 0 ? static_cast<double>(allocations) / got : 0.0,
-              log.failures() == 0 ? "" : " first_failure=", log.first());
+  const auto print_result = [&](const char* extra) {
+    std::printf(
+        "MOCCD_VM_RESULT %s %s start_ms=%.1f sets=%d rate=%.1f/s dropped=%llu heap_per_set=%.1f%s%s%s\n",
+        label, log.failures() == 0 ? "PASS" : "FAIL", start_ms, got, got / seconds,
+        static_cast<unsigned long long>(stats.frames_dropped),
+        got > 0 ? static_cast<double>(allocations) / got : 0.0, extra,
+        log.failures() == 0 ? "" : " first_failure=", log.first());
+    std::fflush(stdout);
+  };
+  if (unplug != nullptr) {
+    // libcamera 0.0.3 aborts the process in Camera::stop() after such a removal (its pipeline
+    // handler asserts that no request is still queued): the result goes out before stop().
+    char extra[48];
+    std::snprintf(extra, sizeof extra, " unplug_ms=%ld", unplug_ms);
+    print_result(extra);
+  }
+  const std::uint64_t t_stop = monotonic_ns();
+  capture.stop();
+  const double stop_ms = static_cast<double>(monotonic_ns() - t_stop) / 1e6;
+  if (unplug != nullptr) {
+    std::printf("libcamera stopped after the unplug in %.1f ms\n", stop_ms);
+  } else {
+    char extra[48];
+    std::snprintf(extra, sizeof extra, " stop_ms=%.1f", stop_ms);
+    print_result(extra);
+  }
   return log.failures() == 0 ? 0 : 1;
 }
 

@@ -5,8 +5,9 @@
 namespace moccd {
 namespace tools {
 
-// 0 when every check passed.
-int run_libcamera_check(const char* label, int sets);
+// 0 when every check passed. With `unplug` ("FILE=VALUE", e.g. a driver's sysfs unbind file), the
+// value is written to the file after the sets and the camera's loss must be reported, naming it.
+int run_libcamera_check(const char* label, int sets, const char* unplug = nullptr);
 
 }  // namespace tools
 }  // namespace moccd
