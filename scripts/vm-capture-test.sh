@@ -1,13 +1,21 @@
 #!/usr/bin/env bash
-# Tests the capture backends against the kernel's own virtual drivers: boots Debian's kernel under
-# qemu-system-x86_64 (software emulation, no KVM, no network) with a small initramfs holding
-# busybox, the media modules and moccd-capture-check, which captures from three vivid devices
-# through the V4L2 backend (single-planar, then multi-planar) and, where the libcamera backend is
-# built, from vimc through libcamera (vimc is not in Debian's kernel: it is built here as an
-# out-of-tree module from linux-source with the matching linux-headers). Each prints one result
-# line; the host reads them from the serial console and fails on a missing or failed result.
+# Tests the capture backends and the daemon against the kernel's own virtual drivers: boots
+# Debian's kernel under qemu-system-x86_64 (software emulation, no KVM, no network but loopback)
+# with a small initramfs holding busybox, the media modules, moccd-capture-check, moccd-trackd and
+# moccd-recv (stripped, with their shared libraries). Inside:
+#  - moccd-capture-check captures from three vivid devices through the V4L2 backend (single-, then
+#    multi-planar): formats, timestamps, pairing, drops, and the faults vivid can inject (unplug,
+#    fatal streaming error, a silent camera, a refused STREAMON on reopen, a refused QBUF);
+#  - moccd-trackd runs with hal: v4l2 on three vivid cameras (camera 1 unplugged half-way) and
+#    moccd-recv verifies its stream over loopback;
+#  - where the libcamera backend is built: moccd-trackd with hal: libcamera on vimc, the capture
+#    check on vimc, and vimc removed under libcamera (vimc is not in Debian's kernel: it is built
+#    here as an out-of-tree module from linux-source with the matching linux-headers).
+# Each check prints result lines; the host reads them from the serial console and fails on a
+# missing or failed result.
 #
-# Usage: scripts/vm-capture-test.sh [path/to/moccd-capture-check]
+# Usage: scripts/vm-capture-test.sh [path/to/moccd-capture-check]   (moccd-trackd and moccd-recv
+#        from the same build tree)
 #   MOCCD_VM_TEST=skip   skips the test (said so on the output, exit 0)
 #   MOCCD_VM_LIBCAMERA_LOG='*:DEBUG'   libcamera's log levels inside the VM (default '*:ERROR')
 # Needs root for apt-get (sudo otherwise). Downloads and builds are cached under build/vm.
@@ -298,6 +306,7 @@ run_trackd() {  # LABEL CONFIG FRAMES [DEVICE CONTROL VALUE: a fault after FRAME
       echo "$label: not $frames frames after the fault within 60 s"
     echo "$label fault_at_tracked=$fault_at"
   fi
+  t_stop=$(cut -d' ' -f1 /proc/uptime)
   kill -TERM $pid
   wait $pid
   status=$?
@@ -308,7 +317,8 @@ run_trackd() {  # LABEL CONFIG FRAMES [DEVICE CONTROL VALUE: a fault after FRAME
   echo "MOCCD_VM_CSV_BEGIN $label"
   cut -d, -f2,3,6,7,8,36,39,40 /tmp/$label.csv
   echo "MOCCD_VM_CSV_END $label"
-  echo "MOCCD_VM_TRACKD $label exit=$status seconds=$(echo "$t0 $t1" | awk '{printf "%.1f", $2 - $1}')"
+  echo "MOCCD_VM_TRACKD $label exit=$status tracked_at_stop=$(tracked /tmp/$label.log)" \
+    "$(echo "$t0 $t_stop $t1" | awk '{printf "run_s=%.1f stop_s=%.1f", $2 - $1, $3 - $2}')"
 }
 ip link set lo up
 insmod /modules/vivid.ko n_devs=3 node_types=0x1,0x1,0x1 multiplanar=1,1,1 ||
@@ -423,7 +433,7 @@ check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT(0|1)
       END { exit !(lost && back) }' <<< "$csv" || problems+=("no camera_lost alert, then every camera back")
   fi
   say "$label: tracked=$tracked published=$published alerts=$alerts datagrams=$sequence" \
-    "accepted=$accepted valid=$valid $(grep -o 'seconds=[0-9.]*' <<< "$result")"
+    "accepted=$accepted valid=$valid $(grep -o 'run_s=.*' <<< "$result")"
   if [ ${#problems[@]} -gt 0 ]; then
     local p
     for p in "${problems[@]}"; do say "$label: $p"; done
@@ -443,7 +453,7 @@ fi
 check_trackd trackd-v4l2 5 7 1 || status=1
 [ $with_libcamera -eq 0 ] || check_trackd trackd-libcamera 5 1 0 || status=1
 # Where the VM's time went: each stage's seconds, from the marks the VM printed.
-say "stages (s): $(grep '^MOCCD_VM_STAGE ' <<< "$console_text" |
+say "stages (s): $(grep -o 'MOCCD_VM_STAGE .*' <<< "$console_text" |
   awk '{ printf "%s%s=%.1f", sep, $2, $3 - last; sep = " "; last = $3 }')"
 say "prepare $((prepared - started)) s, VM $((finished - prepared)) s"
 if [ $status -eq 0 ]; then say "passed"; else say "FAILED (console log: $log)"; fi
