@@ -205,7 +205,7 @@ Status FileCapture::acquire(const FrameSet** frames, int timeout_ms) {
     return Status::kInvalidArgument;
   }
   if (next_frame_ >= info_.frames) {
-    if (!config_.loop) return Status::kEndOfStream;
+    if (!config_.loop || (config_.passes > 0 && loop_ + 1 >= config_.passes)) return Status::kEndOfStream;
     next_frame_ = 0;
     ++loop_;
   }

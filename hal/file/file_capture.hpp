@@ -27,6 +27,7 @@ struct FileCaptureConfig {
   unsigned camera_mask = 0xFFu;  // bit c set: camera c is read; the others are never present
   PlaybackMode playback = PlaybackMode::kAsFastAsPossible;
   bool loop = false;             // start again at frame 0 after the last frame (soak tests)
+  std::uint64_t passes = 0;      // with loop: end after this many passes (0: loop for ever)
   FaultPlan faults;
 };
 

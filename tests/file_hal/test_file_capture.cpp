@@ -299,6 +299,28 @@ TEST(FileCapture, DropsFromAListAndTheirCounts) {
   LONGS_EQUAL(3, capture.stats().incomplete_sets);
 }
 
+TEST(FileCapture, LoopWithPassesEndsAfterTheLastPass) {
+  small.frames = 4;
+  write_small_sequence(dir.path(), small);
+  config.loop = true;
+  config.passes = 3;
+  FileCapture capture(config);
+  LONGS_EQUAL(0, static_cast<int>(capture.start()));
+  std::uint64_t previous_time = 0;
+  for (int i = 0; i < 3 * small.frames; ++i) {
+    const FrameSet* set = next(capture);
+    LONGS_EQUAL(i % small.frames, static_cast<long>(set->frame_index));
+    // Time runs on across passes: each pass is one sequence period later.
+    if (i > 0) CHECK_TRUE(set->timestamp_ns > previous_time);
+    previous_time = set->timestamp_ns;
+    capture.release(set);
+  }
+  const FrameSet* set = nullptr;
+  LONGS_EQUAL(static_cast<int>(Status::kEndOfStream), static_cast<int>(capture.acquire(&set, 100)));
+  CHECK_TRUE(set == nullptr);
+  LONGS_EQUAL(3 * small.frames, static_cast<long>(capture.stats().sets_delivered));
+}
+
 TEST(FileCapture, RandomDropsAreSeededAndNearTheirProbability) {
   small.frames = 4;
   write_small_sequence(dir.path(), small);

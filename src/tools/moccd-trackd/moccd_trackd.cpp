@@ -3,14 +3,16 @@
 // status; a status line per interval on stderr (the journal under systemd); clean stop on SIGTERM
 // and SIGINT.
 //
-//   moccd-trackd --replay SEQUENCE_DIR [--config FILE] [--key FILE] [--destination ADDR:PORT]
+//   moccd-trackd --replay SEQUENCE_DIR [--loop N] [--config FILE] [--key FILE] [--destination ADDR:PORT]
 //   moccd-trackd --config FILE [--key FILE] [--destination ADDR:PORT]
 #include <signal.h>
 #include <sys/signalfd.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cinttypes>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -28,6 +30,12 @@
 #include "libcamera/libcamera_capture.hpp"
 #endif
 
+#ifdef MOCCD_TRACKD_COUNT_HEAP
+// The soak build (scripts/soak.sh): the test suite's allocation counter, which replaces the malloc
+// family for the whole process and counts every thread's allocations.
+#include "heap_counter.hpp"
+#endif
+
 namespace {
 
 using namespace moccd;
@@ -38,6 +46,7 @@ struct Options {
   const char* config = nullptr;
   const char* key = nullptr;
   const char* destination = nullptr;
+  unsigned long long loop_passes = 0;  // --loop N: the replay's passes; 0: once (or file.loop)
   bool check_only = false;
 };
 
@@ -48,6 +57,9 @@ void usage(FILE* out) {
                "Tracks the hand-forearm limb and publishes the pose stream (docs/pose-stream.md).\n"
                "  --replay DIR          run on a recorded sequence with the file HAL (rig, person\n"
                "                        and initial pose from DIR) and exit at its end\n"
+               "  --loop N              with --replay: play DIR N times over, frame 0 again after\n"
+               "                        the last frame, time running on, then exit (soak runs;\n"
+               "                        file.loop: true in the configuration loops for ever)\n"
                "  --config FILE         the YAML configuration (config/moccd-trackd.example.yaml)\n"
                "  --key FILE            the stream key (overrides output.key_file)\n"
                "  --destination A:PORT  where the stream goes (overrides output.destination)\n"
@@ -66,6 +78,15 @@ bool parse_options(int argc, char** argv, Options& o) {
       o.check_only = true;
     } else if (has_value && std::strcmp(a, "--replay") == 0) {
       o.replay = argv[++i];
+    } else if (has_value && std::strcmp(a, "--loop") == 0) {
+      const char* text = argv[++i];
+      char* end = nullptr;
+      errno = 0;
+      o.loop_passes = std::strtoull(text, &end, 10);
+      if (errno != 0 || end == text || *end != '\0' || text[0] == '-' || o.loop_passes == 0) {
+        std::fprintf(stderr, "moccd-trackd: --loop needs a number of passes of at least 1, not '%s'\n", text);
+        return false;
+      }
     } else if (has_value && std::strcmp(a, "--config") == 0) {
       o.config = argv[++i];
     } else if (has_value && std::strcmp(a, "--key") == 0) {
@@ -79,6 +100,10 @@ bool parse_options(int argc, char** argv, Options& o) {
   }
   if (o.replay == nullptr && o.config == nullptr) {
     std::fprintf(stderr, "moccd-trackd: give --replay SEQUENCE_DIR or --config FILE\n");
+    return false;
+  }
+  if (o.loop_passes > 0 && o.replay == nullptr) {
+    std::fprintf(stderr, "moccd-trackd: --loop goes with --replay\n");
     return false;
   }
   return true;
@@ -139,6 +164,10 @@ int main(int argc, char** argv) {
     file.playback = config->pacing == Pacing::kRecordedRate ? hal::PlaybackMode::kRecordedRate
                                                             : hal::PlaybackMode::kAsFastAsPossible;
     file.loop = config->loop;
+    if (options.loop_passes > 0) {
+      file.loop = true;
+      file.passes = options.loop_passes;
+    }
     file.faults = config->faults;
     auto capture = std::make_unique<hal::FileCapture>(file);
     if (!ok(capture->init_status())) return fail("sequence", capture->last_error().c_str());
@@ -195,6 +224,10 @@ int main(int argc, char** argv) {
   SystemdNotifier notifier;
   notifier.init();
   if (!ok(pipeline->start(error))) return fail("start", error.c_str());
+#ifdef MOCCD_TRACKD_COUNT_HEAP
+  // Init is over: from here to the end of the run nothing may allocate, in any thread.
+  moccd::test::HeapCounter heap;
+#endif
   std::fprintf(stderr, "moccd-trackd: running: hal %s, %d cameras, %d filters%s, session %" PRIu64
                ", stream to %s\n",
                hal_kind_name(config->hal), rig->camera_count, config->tracker.model_count,
@@ -205,8 +238,17 @@ int main(int argc, char** argv) {
   char line[512];
   pipeline->format_status(line, sizeof line);
   const PipelineSnapshot s = pipeline->snapshot();
-  std::fprintf(stderr, "moccd-trackd: summary: %s last_sequence=%" PRIu64 " latency_samples=%" PRIu64 "\n",
-               line, s.sequence, s.latency.count);
+  // The status line's drops split by where they happened: a set the busy tracker could not take,
+  // a result the output thread could not take.
+  std::fprintf(stderr,
+               "moccd-trackd: summary: %s last_sequence=%" PRIu64 " latency_samples=%" PRIu64
+               " set_drops=%" PRIu64 " result_drops=%" PRIu64 "\n",
+               line, s.sequence, s.latency.count, s.frames_dropped, s.pose_ring_drops);
   close(signal_fd);
+#ifdef MOCCD_TRACKD_COUNT_HEAP
+  const std::uint64_t allocations = heap.allocations();
+  std::fprintf(stderr, "moccd-trackd: heap allocations after init: %" PRIu64 "\n", allocations);
+  if (allocations != 0) return 3;
+#endif
   return 0;
 }
