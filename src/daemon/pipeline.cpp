@@ -230,6 +230,7 @@ void Pipeline::tracking_loop() {
     }
     space_signal_.notify();
     if (frame.set == nullptr) break;
+    if (tracking_hook_ != nullptr) tracking_hook_(tracking_hook_context_, frame.set->frame_index);
     track(*frame.set, frame.acquired_ns, item);
     // The set goes back before the result goes out: the pool slot is free again at once.
     while (!returns_.push(frame.set)) space_signal_.wait(1);

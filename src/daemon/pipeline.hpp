@@ -65,6 +65,14 @@ class Pipeline {
               const Rig& rig, const PersonDimensions& person, const Phi& initial_pose,
               const StreamKey& key, std::uint64_t session, Message& error);
 
+  // Test seam: called on the tracking thread with each frame set's index before it is tracked.
+  // Tests block in it to stall the tracking thread for real (tests/daemon). Set before start().
+  using TrackingHook = void (*)(void* context, std::uint64_t frame_index);
+  void set_tracking_hook(TrackingHook hook, void* context) {
+    tracking_hook_ = hook;
+    tracking_hook_context_ = context;
+  }
+
   // Starts the source and creates the threads.
   Status start(Message& error);
 
@@ -113,6 +121,8 @@ class Pipeline {
   PoseSender sender_;
   std::uint64_t session_ = 0;
   std::uint64_t stall_ns_ = 0;
+  TrackingHook tracking_hook_ = nullptr;
+  void* tracking_hook_context_ = nullptr;
 
   struct FrameItem {
     const hal::FrameSet* set = nullptr;  // nullptr: the stream ended

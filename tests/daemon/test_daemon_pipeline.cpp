@@ -114,6 +114,10 @@ struct Controller {
   std::uint64_t camera_lost = 0, stalled = 0;
   std::uint64_t alerts_not_lost = 0;  // alerts that did not say lost without a valid pose
   std::uint64_t last_alert_frame = 0;
+  std::uint64_t results = 0, last_result_frame = 0, last_result_publish_ns = 0;
+  // The first stall alert after a result: that result's frame, and the time between the two.
+  bool stall_seen = false;
+  std::uint64_t stall_after_frame = 0, stall_gap_ns = 0;
 
   Controller() {
     fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
@@ -141,7 +145,19 @@ struct Controller {
       if (pose.sequence == accepted) ++in_order;
       if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kShutdown)) ++shutdowns;
       if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kCameraLost)) ++camera_lost;
-      if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kTrackingStalled)) ++stalled;
+      if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kTrackingStalled)) {
+        ++stalled;
+        if (!stall_seen && results > 0) {
+          stall_seen = true;
+          stall_after_frame = last_result_frame;
+          stall_gap_ns = pose.publish_ns - last_result_publish_ns;
+        }
+      }
+      if (pose.alert == 0) {
+        ++results;
+        last_result_frame = pose.frame_index;
+        last_result_publish_ns = pose.publish_ns;
+      }
       if (pose.alert != 0) {
         if (pose.state != 2 || pose.pose_valid) ++alerts_not_lost;
         last_alert_frame = pose.frame_index;
@@ -419,5 +435,113 @@ TEST(DaemonPipeline, ASilentSourceIsReportedAsCameraLostOncePerStallPeriod) {
   UNSIGNED_LONGLONGS_EQUAL(kDelivered, fx.controller.frames_in_order);
   UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
   UNSIGNED_LONGLONGS_EQUAL(fx.pipeline->snapshot().sequence, fx.controller.accepted);
+  UNSIGNED_LONGLONGS_EQUAL(fx.controller.accepted, fx.controller.in_order);
+}
+
+namespace {
+
+// Blocks the tracking thread once, at the first frame from `at_frame` on that it is given (a busy
+// tracker's sets are dropped, so frame at_frame itself may never come), until the test lets it go.
+struct StallHook {
+  std::uint64_t at_frame = 0;
+  std::atomic<bool> blocked{false}, released{false};
+  std::atomic<std::uint64_t> stuck_frame{0};
+  static void call(void* context, std::uint64_t frame_index) {
+    StallHook& self = *static_cast<StallHook*>(context);
+    if (frame_index < self.at_frame || self.blocked.load()) return;
+    self.stuck_frame.store(frame_index);
+    self.blocked.store(true);
+    while (!self.released.load()) sleep_ms(1);
+  }
+};
+
+void sleep_until_ns(std::uint64_t deadline_ns) {
+  while (monotonic_ns() < deadline_ns) sleep_ms(1);
+}
+
+}  // namespace
+
+// The tracking thread really stuck, not a synthetic clock: a hook blocks it at frame 5 of a replay
+// paced at the recorded 25 fps, as cameras deliver, while the service loop feeds systemd's
+// watchdog. The stream must say lost (alert tracking stalled, no valid pose) once the stall timeout
+// has passed, the keep-alive must be withheld while the thread is stuck, and both must come back
+// when it goes on.
+TEST(DaemonPipeline, AStuckTrackingThreadIsReportedLostAndWithholdsTheWatchdog) {
+  constexpr int kStallMs = 300;
+  constexpr std::uint64_t kAtFrame = 5;
+  constexpr std::uint64_t kWatchdogUs = 100000;  // a keep-alive due every 50 ms
+  Fixture fx;
+  fx.config->stall_timeout_ms = kStallMs;
+  fx.init("stall", Pacing::kRecordedRate, false);
+  StallHook hook;
+  hook.at_frame = kAtFrame;
+  fx.pipeline->set_tracking_hook(&StallHook::call, &hook);
+  NotifyListener listener("stall");
+  setenv("WATCHDOG_USEC", std::to_string(kWatchdogUs).c_str(), 1);
+  SystemdNotifier notifier;
+  notifier.init();
+  CHECK_TEXT(ok(fx.pipeline->start(fx.error)), fx.error.c_str());
+  FILE* log = std::fopen("/dev/null", "w");
+  std::thread service([&] { run_service(*fx.pipeline, notifier, -1, 1000, log); });
+
+  while (!hook.blocked.load() && !fx.pipeline->finished()) {
+    fx.controller.drain();
+    sleep_ms(1);
+  }
+  if (!hook.blocked.load()) {
+    service.join();
+    std::fclose(log);
+    listener.stop();
+    unsetenv("WATCHDOG_USEC");
+    FAIL("the replay ended before the tracking thread reached the stall frame");
+  }
+  const std::uint64_t blocked_ns = monotonic_ns();
+  const int keepalives_before = listener.watchdog.load();
+  // A loaded machine may have been slow enough for a stall alert before: only later ones count.
+  fx.controller.drain();
+  const std::uint64_t stalled_before = fx.controller.stalled;
+  fx.controller.stall_seen = false;
+  // Past the stall timeout plus the watchdog's tick and scheduling slack, the keep-alives stop.
+  sleep_until_ns(blocked_ns + (kStallMs + 300) * 1000000ull);
+  const int keepalives_stuck_begin = listener.watchdog.load();
+  const bool alive_stuck_begin = fx.pipeline->alive();
+  sleep_until_ns(blocked_ns + (kStallMs + 900) * 1000000ull);
+  const int keepalives_stuck_end = listener.watchdog.load();
+  const bool alive_stuck_end = fx.pipeline->alive();
+  fx.controller.drain();
+  const bool stall_reported_while_stuck = fx.controller.stall_seen;
+  hook.released.store(true);
+
+  service.join();
+  std::fclose(log);
+  listener.stop();
+  unsetenv("WATCHDOG_USEC");
+  fx.controller.drain();
+  const PipelineSnapshot s = fx.pipeline->snapshot();
+
+  // The stream: a stall alert while the thread was stuck, after the last result before the stuck
+  // frame and no sooner than the stall timeout after it; lost, no valid pose.
+  CHECK_TEXT(stall_reported_while_stuck, "no tracking-stalled datagram while the tracker was stuck");
+  CHECK(fx.controller.stall_after_frame < hook.stuck_frame.load());
+  CHECK_TEXT(fx.controller.stall_gap_ns >= kStallMs * 1000000ull,
+             ("stall alert " + std::to_string(fx.controller.stall_gap_ns / 1000000) + " ms after the last result").c_str());
+  UNSIGNED_LONGLONGS_EQUAL(0, fx.controller.alerts_not_lost);
+  // Once per stall period, not more: 1.2 s stuck at 300 ms gives at most 4 (and one for slack).
+  const std::uint64_t stalls = fx.controller.stalled - stalled_before;
+  CHECK_TEXT(stalls >= 1 && stalls <= 5, ("stall alerts while stuck: " + std::to_string(stalls)).c_str());
+  // The watchdog: fed before, withheld while stuck, fed again after.
+  CHECK(keepalives_before > 0);
+  CHECK_FALSE(alive_stuck_begin);
+  CHECK_FALSE(alive_stuck_end);
+  LONGS_EQUAL_TEXT(keepalives_stuck_begin, keepalives_stuck_end, "keep-alives sent while the tracker was stuck");
+  CHECK_TEXT(listener.watchdog.load() > keepalives_stuck_end, "no keep-alive after the tracker went on");
+  // After the stall the frames flow again: the stuck frame and later ones are tracked and published
+  // (the camera's frames meanwhile were dropped and counted), the stream ends with the shutdown.
+  CHECK(fx.controller.last_result_frame > hook.stuck_frame.load());
+  UNSIGNED_LONGLONGS_EQUAL(kFrames, s.frames_captured);
+  UNSIGNED_LONGLONGS_EQUAL(s.frames_captured, s.frames_tracked + s.frames_dropped);
+  CHECK(s.frames_dropped > 0);
+  UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
+  UNSIGNED_LONGLONGS_EQUAL(s.sequence, fx.controller.accepted);
   UNSIGNED_LONGLONGS_EQUAL(fx.controller.accepted, fx.controller.in_order);
 }
