@@ -48,6 +48,9 @@ if [ -z "$trackd" ] || [ -z "$recv" ]; then
   recv="$root/build/host/src/tools/moccd-recv/moccd-recv"
 fi
 [ -f "$sequence/sequence.yaml" ] || { echo "soak: no sequence at $sequence (scripts/make-benchmark.sh --short makes it)" >&2; exit 2; }
+# The commit the run measures, taken now: the tree may move on while a long soak runs.
+revision=$(git -C "$root" rev-parse --short HEAD)
+git -C "$root" diff --quiet HEAD -- src hal include 2> /dev/null || revision="$revision with local changes"
 seq_frames=$(awk '/^frames:/ { print $2 }' "$sequence/sequence.yaml")
 passes=$(((frames + seq_frames - 1) / seq_frames))
 total=$((passes * seq_frames))
@@ -199,7 +202,7 @@ ms_frame=$(awk -v e="$elapsed" -v n="$captured" 'BEGIN { printf "%.2f", 1000 * e
 report() {
   echo "Command: \`nice -n 10 $command_line\` on $(basename "$sequence") ($seq_frames frames at"
   echo "$(awk '/^fps:/ { print $2 }' "$sequence/sequence.yaml") fps, $(awk '/resolution:/ { print $2 $3; exit }' "$sequence/rig.yaml" | tr -d '[]' | tr ',' 'x') x 3 cameras), $passes passes, lockstep, the"
-  echo "three-filter tracker (ca, cv, cp) with default settings; $(date -u +%Y-%m-%d), host preset, $(git -C "$root" rev-parse --short HEAD)."
+  echo "three-filter tracker (ca, cv, cp) with default settings; $(date -u +%Y-%m-%d), host preset, $revision."
   echo
   echo "| figure | measured |"
   echo "|---|---|"
