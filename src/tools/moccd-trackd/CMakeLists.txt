@@ -13,9 +13,11 @@ target_compile_definitions(moccd-trackd PRIVATE
 # installed or packaged; the sanitizers own malloc, so not there.
 if(MOCCD_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING AND NOT MOCCD_SANITIZE)
   add_executable(moccd-trackd-soak moccd_trackd.cpp ${PROJECT_SOURCE_DIR}/tests/support/heap_counter.cpp)
-  target_link_libraries(moccd-trackd-soak PRIVATE moccd_build_flags moccd_daemon)
+  target_link_libraries(moccd-trackd-soak PRIVATE moccd_build_flags moccd_daemon
+                        $<TARGET_NAME_IF_EXISTS:moccd_hal_libcamera>)
   target_include_directories(moccd-trackd-soak PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-  target_compile_definitions(moccd-trackd-soak PRIVATE MOCCD_TRACKD_COUNT_HEAP=1)
+  target_compile_definitions(moccd-trackd-soak PRIVATE MOCCD_TRACKD_COUNT_HEAP=1
+    $<$<TARGET_EXISTS:moccd_hal_libcamera>:MOCCD_HAVE_LIBCAMERA=1>)
 endif()
 
 # End-to-end tests (tests/daemon_e2e, shell scripts over 127.0.0.1): on the host the daemon against
