@@ -3,7 +3,8 @@
 # sequence looped (--loop N), the stream received and verified by moccd-recv as the controller would.
 # Records and checks:
 #   - heap allocations after init: the soak build moccd-trackd-soak counts every allocation of the
-#     process (tests/support/heap_counter.cpp) from READY=1 to the end of the run; any one fails;
+#     process (tests/support/heap_counter.cpp) from the return of Pipeline::start() (just before
+#     READY=1) to the end of the run; any one fails;
 #   - resident memory: VmRSS of /proc/PID/status sampled every 0.5 s (first, after warm-up, last,
 #     max); growth after warm-up beyond 1 MiB fails;
 #   - the covariance trace of the published poses (the sum of the three point covariances'
@@ -140,12 +141,14 @@ check "rejected datagrams $rejected" "rejected == 0"
 
 # The stream: sequence numbers, frame order, states, covariance trace (valid poses).
 read -r rows seq_ok results skipped last_shutdown tracking degraded lost valid bad_cov \
-  tr_min tr_max first_range last_range < <(awk -F, -v seqf="$seq_frames" -v total="$total" -v tenth=$((published / 10)) -v results_all="$published" '
+  tr_min tr_max first_range last_range stalled_alerts camera_alerts < <(awk -F, -v seqf="$seq_frames" -v total="$total" -v tenth=$((published / 10)) -v results_all="$published" '
   NR == 1 { next }
   {
     ++rows
     if ($2 != rows) seq_bad = 1
     last_alert = $8
+    if ($8 == "stalled") ++stalled
+    if ($8 == "camera_lost") ++camera_lost
     if ($8 != "none") next
     ++results
     # Running frame number: a frame not above the previous one starts the next pass. The frames
@@ -173,11 +176,13 @@ read -r rows seq_ok results skipped last_shutdown tracking degraded lost valid b
   function range(count, low, high) { return count == 0 ? "none" : sprintf("%.4g..%.4g", low, high) }
   END {
     skipped += total - 1 - last_running
-    printf "%d %d %d %d %d %d %d %d %d %d %.4g %.4g %s %s\n", rows, !seq_bad, results, skipped,
+    printf "%d %d %d %d %d %d %d %d %d %d %.4g %.4g %s %s %d %d\n", rows, !seq_bad, results, skipped,
       last_alert == "shutdown", state["tracking"], state["degraded"], state["lost"], valid, bad,
-      mn, mx, range(fn, fmn, fmx), range(ln, lmn, lmx)
+      mn, mx, range(fn, fmn, fmx), range(ln, lmn, lmx), stalled, camera_lost
   }' "$work/stream.csv")
 check "stream rows $rows != accepted $accepted" "rows == accepted"
+check "alerts in the stream $stalled_alerts + $camera_alerts != alerts sent $alerts" \
+  "stalled_alerts + camera_alerts == alerts"
 check "stream sequence numbers not 1, 2, 3 ..." "seq_ok == 1"
 check "results in the stream $results != published $published" "results == published"
 check "frames missing from the stream $skipped != dropped sets $set_drops + results $result_drops" \
@@ -209,12 +214,13 @@ report() {
   echo "| frames captured / tracked / sets dropped (tracker busy) | $captured / $tracked / $set_drops |"
   echo "| results published / dropped (output thread busy, pose ring full) | $published / $result_drops |"
   echo "| wall time | $elapsed s ($ms_frame ms per frame; latency p50 $p50 ms, p99 $p99 ms, max $lmax ms) |"
-  echo "| heap allocations after init (READY=1 to the end) | $heap |"
+  echo "| heap allocations after init (Pipeline::start() returned to the end) | $heap |"
   echo "| resident memory, kB: first / after warm-up / last / max after warm-up ($samples samples, 0.5 s apart) | $rss_first / $rss_warm / $rss_last / $rss_max |"
   echo "| states of the $results results: tracking / degraded / lost | $tracking / $degraded / $lost |"
   echo "| covariance trace of the $valid valid poses, m^2: min / max | $tr_min / $tr_max |"
   echo "| ... in the first tenth of the results / in the last tenth | $first_range / $last_range |"
   echo "| datagrams sent = results + alerts + shutdown | $last_sequence = $published + $alerts + 1 |"
+  echo "| alerts in the stream: tracking stalled / camera lost | $stalled_alerts / $camera_alerts |"
   echo "| receiver: accepted / sequence gaps / rejected | $accepted / $gaps / $rejected |"
   echo "| frames the stream skips (in frame order, none repeated) = dropped sets + results | $skipped = $set_drops + $result_drops |"
   echo "| frozen images, send failures | $frozen, $send_failures |"
