@@ -68,11 +68,25 @@ std::vector<SequenceSpec> short_suite() {
   return suite;
 }
 
+std::vector<SequenceSpec> validation_suite() {
+  std::vector<SequenceSpec> suite;
+  int i = 0;
+  for (const Entry& e : kStandard) {
+    SequenceSpec s = spec_of(e, ++i, 80);
+    s.seed = 2000 + static_cast<std::uint64_t>(i);
+    s.name[0] = 'v';
+    suite.push_back(s);
+  }
+  return suite;
+}
+
 bool suite_by_name(const std::string& name, std::vector<SequenceSpec>* suite) {
   if (name == "standard") {
     *suite = standard_suite();
   } else if (name == "short") {
     *suite = short_suite();
+  } else if (name == "validation") {
+    *suite = validation_suite();
   } else {
     return false;
   }

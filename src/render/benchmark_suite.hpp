@@ -13,8 +13,12 @@ namespace render {
 
 std::vector<SequenceSpec> standard_suite();
 std::vector<SequenceSpec> short_suite();
+// The standard suite's 14 entries with other seeds (other scenes, textures and noise) and 80
+// frames, named v01 to v14: held-out data, so that a change chosen on the standard suite can be
+// checked on scenes it was not chosen on.
+std::vector<SequenceSpec> validation_suite();
 
-// The suite called `name` ("standard" or "short"); false for any other name.
+// The suite called `name` ("standard", "short" or "validation"); false for any other name.
 bool suite_by_name(const std::string& name, std::vector<SequenceSpec>* suite);
 
 }  // namespace render

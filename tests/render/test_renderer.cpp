@@ -20,6 +20,7 @@
 #include "moccd/limb_model.hpp"
 #include "render/actor.hpp"
 #include "render/persons.hpp"
+#include "render/benchmark_suite.hpp"
 #include "render/sequence_renderer.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -35,6 +36,7 @@ using moccd::Vec3;
 using moccd::render::HandConfiguration;
 using moccd::render::MotionKind;
 using moccd::render::SequenceSpec;
+using moccd::render::suite_by_name;
 
 namespace {
 
@@ -381,4 +383,23 @@ TEST(Renderer, MotionBlurSoftensTheMovingLimbOnly) {
   DOUBLES_EQUAL(1.0, scene[1] / scene[0], 0.01);
   std::filesystem::remove_all(sharp.dir);
   std::filesystem::remove_all(blurred.dir);
+}
+
+// The held-out suite covers the standard suite's entries on other scenes: same motion,
+// configuration, person and distance, another seed, its own names.
+TEST(Renderer, ValidationSuiteIsTheStandardOneOnOtherScenes) {
+  std::vector<SequenceSpec> standard, validation;
+  CHECK_TRUE(suite_by_name("standard", &standard));
+  CHECK_TRUE(suite_by_name("validation", &validation));
+  LONGS_EQUAL(standard.size(), validation.size());
+  for (std::size_t i = 0; i < standard.size(); ++i) {
+    const SequenceSpec& s = standard[i];
+    const SequenceSpec& v = validation[i];
+    STRCMP_EQUAL(("v" + s.name.substr(1)).c_str(), v.name.c_str());
+    CHECK_TRUE(v.motion == s.motion && v.configuration == s.configuration);
+    LONGS_EQUAL(s.person, v.person);
+    DOUBLES_EQUAL(s.distance, v.distance, 0);
+    CHECK_TRUE(v.seed != s.seed);
+    LONGS_EQUAL(80, v.frames);
+  }
 }
