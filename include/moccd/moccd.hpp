@@ -136,6 +136,11 @@ class Moccd {
   int half_window_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   float profile_[capacity::kMaxCameras][capacity::kMaxSamplePoints]
                 [capacity::kMaxPixelsPerNormal];
+  // Of the camera being evaluated, per sample point and pixel m = 0..h along the normal: the fuzzy
+  // assignment a = Phi(m / sigma) and its density, shared by local_statistics and accumulate.
+  static constexpr int kMaxHalfWindow = (capacity::kMaxPixelsPerNormal - 1) / 2;
+  Real assignment_[capacity::kMaxSamplePoints][kMaxHalfWindow + 1];
+  Real density_[capacity::kMaxSamplePoints][kMaxHalfWindow + 1];
   Moments moments_[2][capacity::kMaxSamplePoints];
   SideStats stats_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   NormalSums normal_sums_[capacity::kMaxCameras][capacity::kMaxSamplePoints];

@@ -23,6 +23,20 @@ namespace {
 constexpr float kOutsideImage = -1.0f;
 constexpr float kSaturatedPixel = -2.0f;
 
+// Bilinear grey value at (x, y), normalised to 0..1, for a point known to lie in
+// [0, width - 1) x [0, height - 1): no bounds check, no clamping.
+inline float sample_bilinear_inside(const ImageView& image, Real x, Real y, Real inv_max) {
+  const int x0 = static_cast<int>(x);
+  const int y0 = static_cast<int>(y);
+  const Real fx = x - x0;
+  const Real fy = y - y0;
+  const std::uint16_t* row0 = image.pixels + static_cast<std::size_t>(y0) * image.stride + x0;
+  const std::uint16_t* row1 = row0 + image.stride;
+  const Real top = row0[0] + fx * (row0[1] - row0[0]);
+  const Real bottom = row1[0] + fx * (row1[1] - row1[0]);
+  return static_cast<float>((top + fy * (bottom - top)) * inv_max);
+}
+
 // Bilinear grey value at (x, y), normalised to 0..1; false outside the image.
 bool sample_bilinear(const ImageView& image, Real x, Real y, Real inv_max, float* out) {
   if (!(x >= 0) || !(y >= 0) || x > image.width - 1 || y > image.height - 1) return false;
@@ -40,12 +54,25 @@ bool sample_bilinear(const ImageView& image, Real x, Real y, Real inv_max, float
   return true;
 }
 
-// Hanek's confident-side weight: zero unless the fuzzy assignment exceeds gamma1.
-Real side_weight(Real assignment, Real gamma1) {
+// True when (x, y) lies where sample_bilinear_inside may read: [0, width - 1) x [0, height - 1).
+inline bool inside_for_bilinear(const ImageView& image, Real x, Real y) {
+  return x >= 0 && y >= 0 && x < image.width - 1 && y < image.height - 1;
+}
+
+// Hanek's confident-side weight: zero unless the fuzzy assignment exceeds gamma1;
+// inv_range = 1 / (1 - gamma1).
+Real side_weight(Real assignment, Real gamma1, Real inv_range) {
   if (assignment <= gamma1) return 0;
-  const Real x = (assignment - gamma1) / (1 - gamma1);
+  const Real x = (assignment - gamma1) * inv_range;
   const Real x2 = x * x;
   return x2 * x2 * x2;
+}
+
+// Adds one pixel of grey value v with weight w to a side's moments.
+inline void add_moments(Real w, Real v, Real& sw, Real& swi, Real& swii) {
+  sw += w;
+  swi += w * v;
+  swii += w * v * v;
 }
 
 bool all_finite(const PhiCov& m) { return m.allFinite(); }
@@ -111,7 +138,7 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
   const Real inv_max = 1.0 / std::max<Real>(1, image.max_value);
   const float saturation = static_cast<float>(params_.saturation_level);
   const Real reach = std::sqrt(2 * params_.gamma2);
-  int valid = 0;
+  int saturated_here = 0;
   for (int k = 0; k < contour.sample_count; ++k) {
     const ContourSample& s = contour.samples[k];
     half_window_[camera][k] = 0;
@@ -133,22 +160,40 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
                                  ? std::max(params_.min_inner_reach_px,
                                             params_.inner_reach_of_width * s.width_px)
                                  : std::numeric_limits<Real>::infinity();
-    for (int j = -h; j <= h; ++j) {
-      const Real offset = j * params_.pixel_step;
-      float value;
-      if (offset < -inner_reach ||
-          !sample_bilinear(image, s.point.x() + offset * s.normal.x(),
-                           s.point.y() + offset * s.normal.y(), inv_max, &value)) {
-        value = kOutsideImage;
-      } else if (value >= saturation) {
-        value = kSaturatedPixel;
-        ++*saturated;
+    const Real step = params_.pixel_step;
+    const Real px = s.point.x(), py = s.point.y();
+    const Real nx = s.normal.x(), ny = s.normal.y();
+    int j = -h;
+    for (; j <= h && j * step < -inner_reach; ++j) profile[j + h] = kOutsideImage;
+    *sampled += 2 * h + 1;
+    if (j > h) continue;
+    // The pixel positions are monotone in j (so are their rounded values): when both ends of the
+    // rest of the normal lie inside, every pixel between does, and the loop needs no checks.
+    const Real first = j * step, last = h * step;
+    if (inside_for_bilinear(image, px + first * nx, py + first * ny) &&
+        inside_for_bilinear(image, px + last * nx, py + last * ny)) {
+      for (; j <= h; ++j) {
+        const Real offset = j * step;
+        const float value = sample_bilinear_inside(image, px + offset * nx, py + offset * ny, inv_max);
+        const bool clipped = value >= saturation;
+        saturated_here += clipped ? 1 : 0;
+        profile[j + h] = clipped ? kSaturatedPixel : value;
       }
-      ++*sampled;
-      profile[j + h] = value;
+    } else {
+      for (; j <= h; ++j) {
+        const Real offset = j * step;
+        float value;
+        if (!sample_bilinear(image, px + offset * nx, py + offset * ny, inv_max, &value)) {
+          value = kOutsideImage;
+        } else if (value >= saturation) {
+          value = kSaturatedPixel;
+          ++saturated_here;
+        }
+        profile[j + h] = value;
+      }
     }
-    ++valid;
   }
+  *saturated += saturated_here;
   return true;
 }
 
@@ -159,35 +204,65 @@ void Moccd::local_statistics(int camera) {
   const int n = contour.sample_count;
   const Real cut = std::exp(-params_.gamma2);
   const GaussianTable& table = gaussian_table();
+  const Real gamma1 = params_.gamma1;
+  const Real inv_range = 1 / (1 - gamma1);
   for (int k = 0; k < n; ++k) {
-    Moments& out = moments_[0][k];
-    Moments& in = moments_[1][k];
-    out = Moments{0, 0, 0};
-    in = Moments{0, 0, 0};
+    moments_[0][k] = Moments{0, 0, 0};
+    moments_[1][k] = Moments{0, 0, 0};
     const int h = half_window_[camera][k];
     if (h == 0) continue;
     const Real sigma = sigma_[camera][k];
     const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
     const Real inv_sigma = 1.0 / sigma;
     const Real inv_sigma_hat = 1.0 / sigma_hat;
-    const float* profile = profile_[camera][k];
-    for (int j = -h; j <= h; ++j) {
-      const Real v = profile[j + h];
-      if (v < 0) continue;
-      const Real d = j * params_.pixel_step;
+    // The assignment is odd about the curve and the weights even: the pixel at -m has the
+    // assignment 1 - a(m), the density and distance weight of +m. So the table is looked up for
+    // m = 0..h only, and accumulate() reuses a and its density. `own` is a pixel's weight for the
+    // side it lies on (out for j > 0, in for j < 0), `other` for the other side.
+    Real* assignment = assignment_[k];
+    Real* density = density_[k];
+    Real own[kMaxHalfWindow + 1];
+    Real other[kMaxHalfWindow + 1];
+    bool two_sided = false;
+    for (int m = 0; m <= h; ++m) {
+      const Real d = m * params_.pixel_step;
+      Real a, a_density;
+      table.lookup(d * inv_sigma, &a, &a_density);
+      assignment[m] = a;
+      density[m] = a_density;
       const Real distance_weight = table.bell(d * inv_sigma_hat) - cut;
-      if (distance_weight <= 0) continue;
-      Real a, density;
-      table.lookup(d * inv_sigma, &a, &density);
-      const Real w_out = side_weight(a, params_.gamma1) * distance_weight;
-      const Real w_in = side_weight(1 - a, params_.gamma1) * distance_weight;
-      out.w += w_out;
-      out.wi += w_out * v;
-      out.wii += w_out * v * v;
-      in.w += w_in;
-      in.wi += w_in * v;
-      in.wii += w_in * v * v;
+      if (distance_weight <= 0) {
+        own[m] = other[m] = 0;
+        continue;
+      }
+      own[m] = side_weight(a, gamma1, inv_range) * distance_weight;
+      other[m] = side_weight(1 - a, gamma1, inv_range) * distance_weight;
+      two_sided = two_sided || other[m] > 0;
     }
+    const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
+    Real out_w = 0, out_wi = 0, out_wii = 0, in_w = 0, in_wi = 0, in_wii = 0;
+    if (!two_sided) {
+      // With gamma1 >= 1/2 (the default) a pixel weighs on its own side only: a > 1/2 exactly
+      // when d > 0, and a = 1/2 at d = 0 gives no weight to either side.
+      for (int j = -h; j < 0; ++j) {
+        const Real v = centre[j];
+        if (v >= 0) add_moments(own[-j], v, in_w, in_wi, in_wii);
+      }
+      for (int j = 1; j <= h; ++j) {
+        const Real v = centre[j];
+        if (v >= 0) add_moments(own[j], v, out_w, out_wi, out_wii);
+      }
+    } else {
+      for (int j = -h; j <= h; ++j) {
+        const Real v = centre[j];
+        if (v < 0) continue;
+        const int m = j < 0 ? -j : j;
+        add_moments(j < 0 ? other[m] : own[m], v, out_w, out_wi, out_wii);
+        add_moments(j < 0 ? own[m] : other[m], v, in_w, in_wi, in_wii);
+      }
+    }
+    moments_[0][k] = Moments{out_w, out_wi, out_wii};
+    moments_[1][k] = Moments{in_w, in_wi, in_wii};
   }
 
   // Smoothing along the curve with an exponential kernel over the sample index.
@@ -223,7 +298,6 @@ void Moccd::local_statistics(int camera) {
 // assemble_normal_equations turns into one rank-1 update each.
 void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
   const CameraContour& contour = contours_[camera];
-  const GaussianTable& table = gaussian_table();
   terms.cost = 0;
   terms.valid_samples = 0;
   terms.pixels = 0;
@@ -234,23 +308,38 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
     const SideStats& st = stats_[camera][k];
     if (h == 0 || !st.valid) continue;
     const Real inv_sigma = 1.0 / sigma_[camera][k];
-    const Real contrast = st.mean_out - st.mean_in;
-    const float* profile = profile_[camera][k];
-    for (int j = -h; j <= h; ++j) {
-      const Real v = profile[j + h];
-      if (v < 0) continue;
-      Real a, density;
-      table.lookup(j * params_.pixel_step * inv_sigma, &a, &density);
-      const Real slope = contrast * density * inv_sigma;  // dm_v/dd = (m_out - m_in) a'(d)
-      const Real mean = a * st.mean_out + (1 - a) * st.mean_in;
-      const Real var = a * st.var_out + (1 - a) * st.var_in;
+    const Real mean_out = st.mean_out, mean_in = st.mean_in;
+    const Real var_out = st.var_out, var_in = st.var_in;
+    const Real contrast = mean_out - mean_in;
+    const Real* assignment = assignment_[k];
+    const Real* density = density_[k];
+    const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
+    Real information = 0, pull = 0, cost = 0;
+    int pixels = 0;
+    const auto add = [&](Real v, Real a, Real a_density) {
+      const Real slope = contrast * a_density * inv_sigma;  // dm_v/dd = (m_out - m_in) a'(d)
+      const Real mean = a * mean_out + (1 - a) * mean_in;
+      const Real var = a * var_out + (1 - a) * var_in;
       const Real inv_var = 1 / var;
       const Real residual = v - mean;
-      sums.information += slope * slope * inv_var;
-      sums.pull += slope * residual * inv_var;
-      if (with_cost) terms.cost += residual * residual * inv_var + std::log(var);
-      ++terms.pixels;
+      information += slope * slope * inv_var;
+      pull += slope * residual * inv_var;
+      if (with_cost) cost += residual * residual * inv_var + std::log(var);
+      ++pixels;
+    };
+    // local_statistics() looked up a and its density for j = 0..h; the pixel -m has 1 - a(m).
+    for (int j = -h; j < 0; ++j) {
+      const Real v = centre[j];
+      if (v >= 0) add(v, 1 - assignment[-j], density[-j]);
     }
+    for (int j = 0; j <= h; ++j) {
+      const Real v = centre[j];
+      if (v >= 0) add(v, assignment[j], density[j]);
+    }
+    sums.information = information;
+    sums.pull = pull;
+    terms.cost += cost;
+    terms.pixels += pixels;
     sums.used = sums.information > 0;
     if (sums.used) ++terms.valid_samples;
   }
