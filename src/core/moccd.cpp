@@ -206,6 +206,10 @@ void Moccd::local_statistics(int camera) {
   const GaussianTable& table = gaussian_table();
   const Real gamma1 = params_.gamma1;
   const Real inv_range = 1 / (1 - gamma1);
+  // The table's assignment is 1/2 at d = 0 and grows with d, so a >= 1/2 for d >= 0 and
+  // 1 - a <= 1/2 on the other side: with gamma1 >= 1/2 (the default) a pixel weighs on the side
+  // it lies on only, and no pixel at d = 0 weighs at all.
+  const bool two_sided = gamma1 < 0.5;
   for (int k = 0; k < n; ++k) {
     moments_[0][k] = Moments{0, 0, 0};
     moments_[1][k] = Moments{0, 0, 0};
@@ -223,7 +227,6 @@ void Moccd::local_statistics(int camera) {
     Real* density = density_[k];
     Real own[kMaxHalfWindow + 1];
     Real other[kMaxHalfWindow + 1];
-    bool two_sided = false;
     for (int m = 0; m <= h; ++m) {
       const Real d = m * params_.pixel_step;
       Real a, a_density;
@@ -236,14 +239,11 @@ void Moccd::local_statistics(int camera) {
         continue;
       }
       own[m] = side_weight(a, gamma1, inv_range) * distance_weight;
-      other[m] = side_weight(1 - a, gamma1, inv_range) * distance_weight;
-      two_sided = two_sided || other[m] > 0;
+      if (two_sided) other[m] = side_weight(1 - a, gamma1, inv_range) * distance_weight;
     }
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
     Real out_w = 0, out_wi = 0, out_wii = 0, in_w = 0, in_wi = 0, in_wii = 0;
     if (!two_sided) {
-      // With gamma1 >= 1/2 (the default) a pixel weighs on its own side only: a > 1/2 exactly
-      // when d > 0, and a = 1/2 at d = 0 gives no weight to either side.
       for (int j = -h; j < 0; ++j) {
         const Real v = centre[j];
         if (v >= 0) add_moments(own[-j], v, in_w, in_wi, in_wii);
@@ -328,11 +328,18 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
       ++pixels;
     };
     // local_statistics() looked up a and its density for j = 0..h; the pixel -m has 1 - a(m).
-    for (int j = -h; j < 0; ++j) {
+    // Where the density is 0 (|d| >= GaussianTable::kRange sigma) a pixel adds exactly 0 to both
+    // sums; unless the cost is wanted, such pixels are only counted.
+    int live = h;
+    if (!with_cost) {
+      while (live >= 0 && density[live] == 0) --live;
+      for (int j = live + 1; j <= h; ++j) pixels += (centre[-j] >= 0 ? 1 : 0) + (centre[j] >= 0 ? 1 : 0);
+    }
+    for (int j = -live; j < 0; ++j) {
       const Real v = centre[j];
       if (v >= 0) add(v, 1 - assignment[-j], density[-j]);
     }
-    for (int j = 0; j <= h; ++j) {
+    for (int j = 0; j <= live; ++j) {
       const Real v = centre[j];
       if (v >= 0) add(v, assignment[j], density[j]);
     }
