@@ -7,6 +7,7 @@ option(MOCCD_BUILD_TOOLS "Build host tools (renderer, evaluation, daemon)" ON)
 option(MOCCD_WERROR "Treat compiler warnings as errors" OFF)
 option(MOCCD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOCCD_FUZZ "Build the libFuzzer targets of fuzz/ (clang; the fuzz preset)" OFF)
+option(MOCCD_PIXEL_FLOAT "MOCCD per-pixel arithmetic in float instead of double (scripts/bench.sh compares)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

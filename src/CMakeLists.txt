@@ -1,6 +1,10 @@
 # The tracker core: geometry, MOCCD, Kalman bank, tracker. Eigen only; no I/O, no heap after init.
 moccd_folder_library(moccd ${CMAKE_CURRENT_SOURCE_DIR}/core PUBLIC Eigen3::Eigen)
 target_include_directories(moccd PUBLIC ${PROJECT_SOURCE_DIR}/include)
+if(MOCCD_PIXEL_FLOAT)
+  # PUBLIC: the layout of Moccd depends on it (include/moccd/moccd.hpp, PixelReal).
+  target_compile_definitions(moccd PUBLIC MOCCD_PIXEL_FLOAT)
+endif()
 add_library(moccd::core ALIAS moccd)
 
 # Init-time file formats (rig, sequence, configuration) on top of yaml-cpp.

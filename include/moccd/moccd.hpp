@@ -21,6 +21,15 @@
 
 namespace moccd {
 
+// Arithmetic of the MOCCD's per-pixel loops (sampling, local statistics, normal sums): double, or
+// float in a build with MOCCD_PIXEL_FLOAT (CMake option of that name); positions along the normals
+// and everything per sample point stay in Real. docs/performance.md measures both.
+#ifdef MOCCD_PIXEL_FLOAT
+using PixelReal = float;
+#else
+using PixelReal = double;
+#endif
+
 // Why a fit is not usable. kNone means it converged or ran out of iterations with a sane result.
 enum class FitFailure : std::uint8_t {
   kNone = 0,
@@ -139,8 +148,8 @@ class Moccd {
   // Of the camera being evaluated, per sample point and pixel m = 0..h along the normal: the fuzzy
   // assignment a = Phi(m / sigma) and its density, shared by local_statistics and accumulate.
   static constexpr int kMaxHalfWindow = (capacity::kMaxPixelsPerNormal - 1) / 2;
-  Real assignment_[capacity::kMaxSamplePoints][kMaxHalfWindow + 1];
-  Real density_[capacity::kMaxSamplePoints][kMaxHalfWindow + 1];
+  PixelReal assignment_[capacity::kMaxSamplePoints][kMaxHalfWindow + 1];
+  PixelReal density_[capacity::kMaxSamplePoints][kMaxHalfWindow + 1];
   Moments moments_[2][capacity::kMaxSamplePoints];
   SideStats stats_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   NormalSums normal_sums_[capacity::kMaxCameras][capacity::kMaxSamplePoints];

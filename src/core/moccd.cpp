@@ -25,15 +25,15 @@ constexpr float kSaturatedPixel = -2.0f;
 
 // Bilinear grey value at (x, y), normalised to 0..1, for a point known to lie in
 // [0, width - 1) x [0, height - 1): no bounds check, no clamping.
-inline float sample_bilinear_inside(const ImageView& image, Real x, Real y, Real inv_max) {
+inline float sample_bilinear_inside(const ImageView& image, Real x, Real y, PixelReal inv_max) {
   const int x0 = static_cast<int>(x);
   const int y0 = static_cast<int>(y);
-  const Real fx = x - x0;
-  const Real fy = y - y0;
+  const PixelReal fx = static_cast<PixelReal>(x - x0);
+  const PixelReal fy = static_cast<PixelReal>(y - y0);
   const std::uint16_t* row0 = image.pixels + static_cast<std::size_t>(y0) * image.stride + x0;
   const std::uint16_t* row1 = row0 + image.stride;
-  const Real top = row0[0] + fx * (row0[1] - row0[0]);
-  const Real bottom = row1[0] + fx * (row1[1] - row1[0]);
+  const PixelReal top = row0[0] + fx * static_cast<PixelReal>(row0[1] - row0[0]);
+  const PixelReal bottom = row1[0] + fx * static_cast<PixelReal>(row1[1] - row1[0]);
   return static_cast<float>((top + fy * (bottom - top)) * inv_max);
 }
 
@@ -69,7 +69,7 @@ Real side_weight(Real assignment, Real gamma1, Real inv_range) {
 }
 
 // Adds one pixel of grey value v with weight w to a side's moments.
-inline void add_moments(Real w, Real v, Real& sw, Real& swi, Real& swii) {
+inline void add_moments(PixelReal w, PixelReal v, PixelReal& sw, PixelReal& swi, PixelReal& swii) {
   sw += w;
   swi += w * v;
   swii += w * v * v;
@@ -136,6 +136,7 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
                            int* saturated, int* sampled) {
   const CameraContour& contour = contours_[camera];
   const Real inv_max = 1.0 / std::max<Real>(1, image.max_value);
+  const PixelReal pixel_inv_max = static_cast<PixelReal>(inv_max);
   const float saturation = static_cast<float>(params_.saturation_level);
   const Real reach = std::sqrt(2 * params_.gamma2);
   int saturated_here = 0;
@@ -174,7 +175,8 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
         inside_for_bilinear(image, px + last * nx, py + last * ny)) {
       for (; j <= h; ++j) {
         const Real offset = j * step;
-        const float value = sample_bilinear_inside(image, px + offset * nx, py + offset * ny, inv_max);
+        const float value =
+            sample_bilinear_inside(image, px + offset * nx, py + offset * ny, pixel_inv_max);
         const bool clipped = value >= saturation;
         saturated_here += clipped ? 1 : 0;
         profile[j + h] = clipped ? kSaturatedPixel : value;
@@ -223,38 +225,40 @@ void Moccd::local_statistics(int camera) {
     // assignment 1 - a(m), the density and distance weight of +m. So the table is looked up for
     // m = 0..h only, and accumulate() reuses a and its density. `own` is a pixel's weight for the
     // side it lies on (out for j > 0, in for j < 0), `other` for the other side.
-    Real* assignment = assignment_[k];
-    Real* density = density_[k];
-    Real own[kMaxHalfWindow + 1];
-    Real other[kMaxHalfWindow + 1];
+    PixelReal* assignment = assignment_[k];
+    PixelReal* density = density_[k];
+    PixelReal own[kMaxHalfWindow + 1];
+    PixelReal other[kMaxHalfWindow + 1];
     for (int m = 0; m <= h; ++m) {
       const Real d = m * params_.pixel_step;
       Real a, a_density;
       table.lookup(d * inv_sigma, &a, &a_density);
-      assignment[m] = a;
-      density[m] = a_density;
+      assignment[m] = static_cast<PixelReal>(a);
+      density[m] = static_cast<PixelReal>(a_density);
       const Real distance_weight = table.bell(d * inv_sigma_hat) - cut;
       if (distance_weight <= 0) {
         own[m] = other[m] = 0;
         continue;
       }
-      own[m] = side_weight(a, gamma1, inv_range) * distance_weight;
-      if (two_sided) other[m] = side_weight(1 - a, gamma1, inv_range) * distance_weight;
+      own[m] = static_cast<PixelReal>(side_weight(a, gamma1, inv_range) * distance_weight);
+      if (two_sided) {
+        other[m] = static_cast<PixelReal>(side_weight(1 - a, gamma1, inv_range) * distance_weight);
+      }
     }
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
-    Real out_w = 0, out_wi = 0, out_wii = 0, in_w = 0, in_wi = 0, in_wii = 0;
+    PixelReal out_w = 0, out_wi = 0, out_wii = 0, in_w = 0, in_wi = 0, in_wii = 0;
     if (!two_sided) {
       for (int j = -h; j < 0; ++j) {
-        const Real v = centre[j];
+        const PixelReal v = centre[j];
         if (v >= 0) add_moments(own[-j], v, in_w, in_wi, in_wii);
       }
       for (int j = 1; j <= h; ++j) {
-        const Real v = centre[j];
+        const PixelReal v = centre[j];
         if (v >= 0) add_moments(own[j], v, out_w, out_wi, out_wii);
       }
     } else {
       for (int j = -h; j <= h; ++j) {
-        const Real v = centre[j];
+        const PixelReal v = centre[j];
         if (v < 0) continue;
         const int m = j < 0 ? -j : j;
         add_moments(j < 0 ? other[m] : own[m], v, out_w, out_wi, out_wii);
@@ -307,21 +311,23 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
     const int h = half_window_[camera][k];
     const SideStats& st = stats_[camera][k];
     if (h == 0 || !st.valid) continue;
-    const Real inv_sigma = 1.0 / sigma_[camera][k];
-    const Real mean_out = st.mean_out, mean_in = st.mean_in;
-    const Real var_out = st.var_out, var_in = st.var_in;
-    const Real contrast = mean_out - mean_in;
-    const Real* assignment = assignment_[k];
-    const Real* density = density_[k];
+    const PixelReal inv_sigma = static_cast<PixelReal>(1.0 / sigma_[camera][k]);
+    const PixelReal mean_out = static_cast<PixelReal>(st.mean_out);
+    const PixelReal mean_in = static_cast<PixelReal>(st.mean_in);
+    const PixelReal var_out = static_cast<PixelReal>(st.var_out);
+    const PixelReal var_in = static_cast<PixelReal>(st.var_in);
+    const PixelReal contrast = static_cast<PixelReal>(st.mean_out - st.mean_in);
+    const PixelReal* assignment = assignment_[k];
+    const PixelReal* density = density_[k];
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
-    Real information = 0, pull = 0, cost = 0;
+    PixelReal information = 0, pull = 0, cost = 0;
     int pixels = 0;
-    const auto add = [&](Real v, Real a, Real a_density) {
-      const Real slope = contrast * a_density * inv_sigma;  // dm_v/dd = (m_out - m_in) a'(d)
-      const Real mean = a * mean_out + (1 - a) * mean_in;
-      const Real var = a * var_out + (1 - a) * var_in;
-      const Real inv_var = 1 / var;
-      const Real residual = v - mean;
+    const auto add = [&](PixelReal v, PixelReal a, PixelReal a_density) {
+      const PixelReal slope = contrast * a_density * inv_sigma;  // dm_v/dd = (m_out - m_in) a'(d)
+      const PixelReal mean = a * mean_out + (1 - a) * mean_in;
+      const PixelReal var = a * var_out + (1 - a) * var_in;
+      const PixelReal inv_var = 1 / var;
+      const PixelReal residual = v - mean;
       information += slope * slope * inv_var;
       pull += slope * residual * inv_var;
       if (with_cost) cost += residual * residual * inv_var + std::log(var);
@@ -336,11 +342,11 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
       for (int j = live + 1; j <= h; ++j) pixels += (centre[-j] >= 0 ? 1 : 0) + (centre[j] >= 0 ? 1 : 0);
     }
     for (int j = -live; j < 0; ++j) {
-      const Real v = centre[j];
+      const PixelReal v = centre[j];
       if (v >= 0) add(v, 1 - assignment[-j], density[-j]);
     }
     for (int j = 0; j <= live; ++j) {
-      const Real v = centre[j];
+      const PixelReal v = centre[j];
       if (v >= 0) add(v, assignment[j], density[j]);
     }
     sums.information = information;

@@ -6,7 +6,7 @@
 // Tracker::step is timed, CLOCK_MONOTONIC (wall) and CLOCK_THREAD_CPUTIME_ID (CPU of this thread,
 // which leaves out the time other processes held the core) either side of it; the frame sets are
 // read before. Prints the distribution of the frame times (key=value lines) and, with --csv, one row a
-// frame, and a checksum of the reported poses to compare builds (host against aarch64). Under
+// frame (times, state, iterations, the reported phi), and a checksum of the reported poses to compare builds (host against aarch64). Under
 // callgrind, --toggle-collect='moccd::Tracker::step*' counts the tracker alone. --no-track does
 // everything but Tracker::step, so that a whole-process instruction count (qemu's plugin, see
 // scripts/bench.sh) minus the same count with --no-track is the tracker's.
@@ -87,6 +87,7 @@ struct FrameRecord {
   TrackState state;
   int iterations;  // summed over the instances
   Real phi_sum;    // sum of the reported phi's components, to compare builds
+  Phi phi;         // the reported phi, to compare builds frame by frame (--csv)
 };
 
 // Median, spread, the frames over 3 times the median and the worst frame, of one clock.
@@ -164,7 +165,8 @@ int main(int argc, char** argv) {
     int iterations = 0;
     for (int i = 0; i < tracker->instance_count(); ++i) iterations += tracker->instance(i).result().iterations;
     record = FrameRecord{set->frame_index, static_cast<double>(t1 - t0) * 1e-6,
-                         static_cast<double>(c1 - c0) * 1e-6, out.state, iterations, out.phi.sum()};
+                         static_cast<double>(c1 - c0) * 1e-6, out.state, iterations, out.phi.sum(),
+                         out.phi};
     capture->release(set);
   }
   capture->stop();
@@ -191,10 +193,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "moccd-bench-frames: cannot write %s\n", options.csv.c_str());
       return 1;
     }
-    std::fprintf(f, "frame,wall_ms,cpu_ms,state,iterations\n");
+    std::fprintf(f, "frame,wall_ms,cpu_ms,state,iterations");
+    for (int i = 0; i < kPhiDim; ++i) std::fprintf(f, ",phi_%d", i);
+    std::fprintf(f, "\n");
     for (const FrameRecord& r : records) {
-      std::fprintf(f, "%llu,%.4f,%.4f,%s,%d\n", static_cast<unsigned long long>(r.frame_index), r.ms,
+      std::fprintf(f, "%llu,%.4f,%.4f,%s,%d", static_cast<unsigned long long>(r.frame_index), r.ms,
                    r.cpu_ms, track_state_name(r.state), r.iterations);
+      for (int i = 0; i < kPhiDim; ++i) std::fprintf(f, ",%.17g", r.phi[i]);
+      std::fprintf(f, "\n");
     }
     std::fclose(f);
   }
