@@ -4,12 +4,7 @@
 set -uo pipefail
 converge_exe="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
-work="$(mktemp -d /tmp/moccd-converge-test.XXXXXX)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-python3 "$here/make_tiny_sequence.py" "$work/seq" || { echo "FAIL: cannot write the sequence"; exit 1; }
+. "$here/tiny_sequence_setup.sh" moccd-converge-test
 "$converge_exe" --offsets-cm 0,2 --trials 3 --every 2 "$work/seq" > "$work/out.txt" 2> "$work/err.txt"
 rc=$?
 [ "$rc" -eq 0 ] || { fail "run exited with $rc"; cat "$work/out.txt" "$work/err.txt"; }

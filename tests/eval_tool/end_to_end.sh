@@ -5,12 +5,7 @@
 set -uo pipefail
 eval_exe="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
-work="$(mktemp -d /tmp/moccd-eval-test.XXXXXX)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-python3 "$here/make_tiny_sequence.py" "$work/seq" || { echo "FAIL: cannot write the sequence"; exit 1; }
+. "$here/tiny_sequence_setup.sh" moccd-eval-test
 
 # 1. A full run; a trailing '/' on the path is allowed.
 "$eval_exe" "$work/seq/" --filters cv,ca --threads 1 --json "$work/r.json" --plot "$work/r.svg" \

@@ -1,5 +1,5 @@
 # moccd-converge: convergence radius of one MOCCD fit on recorded sequences (host tool).
-moccd_folder_executable(${CMAKE_CURRENT_SOURCE_DIR} LIBS moccd moccd_hal_file moccd_io)
+moccd_folder_executable(${CMAKE_CURRENT_SOURCE_DIR} LIBS moccd moccd_eval moccd_render moccd_hal_file moccd_io)
 
 if(MOCCD_BUILD_TESTS)
   add_test(NAME moccd_converge.end_to_end

@@ -17,15 +17,16 @@
 #include <vector>
 
 #include "file/pgm_reader.hpp"
+#include "moccd/angles.hpp"
+#include "moccd/eval/tool_input.hpp"
 #include "moccd/io/sequence.hpp"
 #include "moccd/moccd.hpp"
 #include "moccd/tracker.hpp"
+#include "render/sequence_renderer.hpp"
 
 using namespace moccd;
 
 namespace {
-
-constexpr double kPiValue = 3.14159265358979323846;
 
 struct Options {
   std::vector<double> offsets_cm = {0, 1, 2, 3, 5, 8};
@@ -62,15 +63,11 @@ bool parse(int argc, char** argv, Options& o) {
       std::exit(0);
     } else if (a == "--offsets-cm" && has_value) {
       o.offsets_cm.clear();
-      std::string list = argv[++i];
-      for (std::size_t at = 0; at <= list.size();) {
-        const std::size_t comma = std::min(list.find(',', at), list.size());
+      for (const std::string& item : eval::split_commas(argv[++i])) {
         char* end = nullptr;
-        const std::string item = list.substr(at, comma - at);
         const double v = std::strtod(item.c_str(), &end);
         if (item.empty() || *end != '\0' || !(v >= 0)) return false;
         o.offsets_cm.push_back(v);
-        at = comma + 1;
       }
     } else if (a == "--degrees-per-cm" && has_value) {
       o.degrees_per_cm = std::atof(argv[++i]);
@@ -81,13 +78,9 @@ bool parse(int argc, char** argv, Options& o) {
     } else if (a == "--converged-cm" && has_value) {
       o.converged_cm = std::atof(argv[++i]);
     } else if (a == "--cameras" && has_value) {
-      const std::string list = argv[++i];
-      for (std::size_t at = 0; at <= list.size();) {
-        const std::size_t comma = std::min(list.find(',', at), list.size());
-        const std::string item = list.substr(at, comma - at);
+      for (const std::string& item : eval::split_commas(argv[++i])) {
         if (item.size() != 1 || item[0] < '0' || item[0] >= '0' + capacity::kMaxCameras) return false;
         o.cameras.push_back(item[0] - '0');
-        at = comma + 1;
       }
     } else if (a == "--seed" && has_value) {
       o.seed = static_cast<unsigned>(std::atoi(argv[++i]));
@@ -99,20 +92,6 @@ bool parse(int argc, char** argv, Options& o) {
   }
   return !o.dirs.empty() && o.trials > 0 && o.every > 0 && o.converged_cm > 0 &&
          o.degrees_per_cm >= 0;
-}
-
-// alpha, beta of a unit direction under dataset-format.md's convention.
-void angles_of(const Vec3& d, Real& alpha, Real& beta) {
-  alpha = -std::asin(std::clamp<Real>(d.z(), -1, 1));
-  beta = std::atan2(d.y(), d.x());
-}
-
-Phi phi_of(const LimbPoints& truth, const Phi& init) {
-  Phi phi = init;
-  phi.head<3>() = truth.p1;
-  angles_of((truth.p2 - truth.p1).normalized(), phi[kAlpha1], phi[kBeta1]);
-  angles_of((truth.p3 - truth.p2).normalized(), phi[kAlpha2], phi[kBeta2]);
-  return phi;
 }
 
 struct Outcome {
@@ -156,8 +135,8 @@ int main(int argc, char** argv) {
     Rig rig;
     std::string error;
     std::vector<GroundTruthRow> rows;
-    if (!ok(load_sequence(dir, info, rig, error)) || !ok(load_ground_truth(dir, rows, error))) {
-      std::fprintf(stderr, "moccd-converge: %s: %s\n", dir.c_str(), error.c_str());
+    if (!eval::load_sequence_with_truth(dir, info, rig, rows, error)) {
+      std::fprintf(stderr, "moccd-converge: %s\n", error.c_str());
       return 1;
     }
     Message message;
@@ -187,10 +166,10 @@ int main(int argc, char** argv) {
           images[c] = ImageView{};
         }
       }
-      const Phi truth = phi_of(row.points, info.init);
+      const Phi truth = render::phi_of(row.points, info.init[kR1], info.init[kR4]);
       for (std::size_t level = 0; level < options.offsets_cm.size(); ++level) {
         const double offset_m = options.offsets_cm[level] * 0.01;
-        const double offset_rad = options.offsets_cm[level] * options.degrees_per_cm * kPiValue / 180;
+        const double offset_rad = options.offsets_cm[level] * options.degrees_per_cm * kPi / 180;
         for (int t = 0; t < (offset_m > 0 ? options.trials : 1); ++t) {
           Vec3 direction(gauss(rng), gauss(rng), gauss(rng));
           Phi start = truth;

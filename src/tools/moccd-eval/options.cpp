@@ -4,25 +4,11 @@
 #include <cstdlib>
 
 #include "moccd/capacity.hpp"
+#include "moccd/eval/tool_input.hpp"
 
 namespace moccd {
 namespace eval {
 namespace {
-
-std::vector<std::string> split_commas(const std::string& text) {
-  std::vector<std::string> items;
-  std::string item;
-  for (const char c : text) {
-    if (c == ',') {
-      items.push_back(item);
-      item.clear();
-    } else {
-      item += c;
-    }
-  }
-  items.push_back(item);
-  return items;
-}
 
 bool parse_int(const std::string& text, long low, long high, long& value) {
   if (text.empty()) return false;

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "file/file_capture.hpp"
+#include "moccd/eval/tool_input.hpp"
 #include "method_factory.hpp"
 #include "overlay.hpp"
 
@@ -23,16 +24,8 @@ bool prepare_sequence(const std::string& dir, const EvalOptions& options, Sequen
     error = job.dir + ": not a readable sequence folder (no such directory)";
     return false;
   }
-  std::string reason;
-  if (!ok(load_sequence(job.dir, job.info, job.rig, reason))) {
-    error = job.dir + ": " + reason;
-    return false;
-  }
   std::vector<GroundTruthRow> rows;
-  if (!ok(load_ground_truth(job.dir, rows, reason))) {
-    error = job.dir + ": " + reason;
-    return false;
-  }
+  if (!load_sequence_with_truth(job.dir, job.info, job.rig, rows, error)) return false;
   for (const GroundTruthRow& row : rows) {
     if (row.frame >= job.info.frames) break;  // rows past the last frame score nothing
     job.truth.add(row.frame, row.points);
