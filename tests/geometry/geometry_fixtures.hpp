@@ -1,5 +1,5 @@
-// Shared fixtures of the geometry tests: seeded random poses and cameras, and the real calibration
-// Debian ships with OpenCV's examples (left_intrinsics.yml, a 640x480 camera, copied here by value
+// Shared fixtures of the geometry tests: the person and phi of hand-made poses, an ideal VGA camera,
+// seeded random poses and cameras, and the real calibration Debian ships with OpenCV's examples (left_intrinsics.yml, a 640x480 camera, copied here by value
 // so the portable tests need no file).
 #pragma once
 
@@ -7,9 +7,30 @@
 #include <random>
 
 #include "moccd/camera.hpp"
+#include "moccd/limb_model.hpp"
 
 namespace moccd {
 namespace test {
+
+inline constexpr PersonDimensions kPerson{0.27, 0.19};
+
+// phi from its parts: the elbow p1, the forearm's and the hand's angles, the radii r1 and r4.
+inline Phi make_phi(const Vec3& p1, Real a1, Real b1, Real a2, Real b2, Real r1, Real r4) {
+  Phi phi;
+  phi << p1(0), p1(1), p1(2), a1, b1, a2, b2, r1, r4;
+  return phi;
+}
+
+// An ideal VGA camera: f = 500 px, the principal point at the image centre, no distortion.
+inline CameraIntrinsics vga_pinhole() {
+  CameraIntrinsics in;
+  in.width = 640;
+  in.height = 480;
+  in.fx = in.fy = 500;
+  in.cx = 319.5;
+  in.cy = 239.5;
+  return in;
+}
 
 // camera_matrix and distortion_coefficients of opencv-doc's examples/data/left_intrinsics.yml.
 inline CameraIntrinsics left_intrinsics() {

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "geometry_fixtures.hpp"
+#include "moccd/angles.hpp"
 #include "heap_counter.hpp"
 #include "moccd/contour.hpp"
 
@@ -17,27 +18,8 @@ using namespace moccd::test;
 
 namespace {
 
-const PersonDimensions kPerson{0.27, 0.19};
-constexpr Real kPi = 3.14159265358979323846;
-
-Phi make_phi(const Vec3& p1, Real a1, Real b1, Real a2, Real b2, Real r1, Real r4) {
-  Phi phi;
-  phi << p1(0), p1(1), p1(2), a1, b1, a2, b2, r1, r4;
-  return phi;
-}
-
-CameraIntrinsics pinhole() {
-  CameraIntrinsics in;
-  in.width = 640;
-  in.height = 480;
-  in.fx = in.fy = 500;
-  in.cx = 319.5;
-  in.cy = 239.5;
-  return in;
-}
-
 // A camera at `center` looking straight down (-z), image u along world +x, v along world -y.
-Camera downward_camera(const Vec3& center, const CameraIntrinsics& in = pinhole()) {
+Camera downward_camera(const Vec3& center, const CameraIntrinsics& in = vga_pinhole()) {
   Mat3 R;
   R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
   Camera camera;
@@ -297,7 +279,7 @@ TEST(Contour, DegenerateGeometryReturnsAStatus) {
   Camera forward;
   Message error;
   const Vec3 center(0.1, 0, 0.3);
-  CHECK(ok(forward.init(pinhole(), pose(R, -R * center), error)));
+  CHECK(ok(forward.init(vga_pinhole(), pose(R, -R * center), error)));
   CHECK(contour.compute(along_x, forward, out) == Status::kDegenerate);
   // Zero radius.
   CHECK(contour.compute(make_phi(Vec3::Zero(), 0, 0, 0, 0, 0, 0.04), downward_camera(Vec3(0.27, 0, 1)), out) ==

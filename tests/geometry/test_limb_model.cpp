@@ -6,6 +6,7 @@
 #include <random>
 
 #include "geometry_fixtures.hpp"
+#include "moccd/angles.hpp"
 #include "moccd/limb_model.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -14,15 +15,6 @@ using namespace moccd;
 using namespace moccd::test;
 
 namespace {
-
-const PersonDimensions kPerson{0.27, 0.19};
-constexpr Real kPi = 3.14159265358979323846;
-
-Phi make_phi(const Vec3& p1, Real a1, Real b1, Real a2, Real b2, Real r1, Real r4) {
-  Phi phi;
-  phi << p1(0), p1(1), p1(2), a1, b1, a2, b2, r1, r4;
-  return phi;
-}
 
 void check_vec(const Vec3& expected, const Vec3& actual, Real tolerance) {
   CHECK_TEXT((expected - actual).norm() <= tolerance, "vectors differ");

@@ -20,8 +20,6 @@ using namespace moccd::test;
 
 namespace {
 
-const PersonDimensions kPerson{0.27, 0.19};
-
 struct Frustum {
   Vec3 a;  // centre of the start section
   Vec3 u;  // unit axis
@@ -154,12 +152,7 @@ TEST(Silhouette, RayCasterFindsAKnownCylinderEdge) {
   // A cylinder of radius 0.05 along x, camera 1 m above: its edge is where the view ray is tangent,
   // at angle asin(0.05 / 1) from the axis direction, i.e. 500 * tan(asin(0.05)) px from the centre.
   Frustum f{Vec3(-0.5, 0, 0), Vec3(1, 0, 0), 1.0, 0.05, 0.05};
-  CameraIntrinsics in;
-  in.width = 640;
-  in.height = 480;
-  in.fx = in.fy = 500;
-  in.cx = 319.5;
-  in.cy = 239.5;
+  const CameraIntrinsics in = vga_pinhole();
   Mat3 R;
   R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
   Camera camera;

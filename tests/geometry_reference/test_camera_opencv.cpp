@@ -158,12 +158,7 @@ TEST(CameraAgainstOpenCv, RealCalibrationAndItsBoardPoses) {
 }
 
 TEST(CameraAgainstOpenCv, StrongDistortionFoldIsRejectedWhereOpenCvFoldsBack) {
-  CameraIntrinsics in;
-  in.width = 640;
-  in.height = 480;
-  in.fx = in.fy = 500;
-  in.cx = 319.5;
-  in.cy = 239.5;
+  CameraIntrinsics in = vga_pinhole();
   in.k1 = 0.2;
   in.k3 = -3.0;
   const Camera camera = make_camera(in, Mat4::Identity());

@@ -1,30 +1,24 @@
-// Scenes for the reference methods: a slow motion of the model's own silhouette (exact truth) and
-// a perturbed start, as the tracker tests use.
+// Scenes for the reference methods: a slow motion of the model's own silhouette (exact truth),
+// started from the coarse start of the tracker tests, and the loop that runs a method over it.
 #pragma once
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <ctime>
+#include <string>
 #include <vector>
 
 #include "moccd/track_output.hpp"
 #include "moccd/tracking_method.hpp"
-#include "synthetic_views.hpp"
+#include "silhouette_sequences.hpp"
+
+#include <CppUTest/TestHarness.h>
 
 namespace moccd {
 namespace test {
-
-constexpr double kFps = 25;
-
-// The sanitizer build (host-debug, unoptimised) is some hundred times slower on these methods: it
-// runs the tracking tests on a few frames and checks only what those frames can show (finite
-// output, valid pose); the accuracy figures are checked in the optimised builds.
-#ifdef NDEBUG
-constexpr bool kOptimisedBuild = true;
-#else
-constexpr bool kOptimisedBuild = false;
-#endif
-
-inline std::uint64_t stamp(int frame) { return static_cast<std::uint64_t>(frame * 1e9 / kFps); }
 
 // A slow lateral and turning motion: the elbow moves 2 mm and the hand turns 0.01 rad a frame
 // (5 cm/s and 0.25 rad/s at 25 fps).
@@ -37,35 +31,44 @@ inline Phi slow_pose(int frame) {
   return phi;
 }
 
-// A coarse initial pose: a few cm and degrees off, radii off by 5 mm.
-inline Phi perturbed_start(const Phi& truth) {
-  Phi init = truth;
-  init[kP1x] += 0.03;
-  init[kP1y] -= 0.02;
-  init[kP1z] += 0.03;
-  init[kAlpha1] += 0.06;
-  init[kBeta2] -= 0.06;
-  init[kR1] = truth[kR1] + 0.005;
-  init[kR4] = truth[kR4] + 0.005;
-  return init;
+// `count` frames of slow_pose().
+inline SilhouetteSequence slow_sequence(int count) { return SilhouetteSequence(count, slow_pose, 200); }
+
+// Runs `method` from coarse_start() over the first `frames` frames of `seq`, one output a frame;
+// prints the median time of a step over 10 frames or more.
+inline std::vector<TrackOutput> run_method(TrackingMethod& method, const SilhouetteSequence& seq,
+                                           int frames) {
+  std::string error;
+  CHECK_TRUE(ok(method.init(seq.rig, seq.person, coarse_start(seq.truth[0]), 0x7, error)));
+  std::vector<TrackOutput> outputs;
+  std::vector<double> step_ms, cpu_ms;
+  for (int f = 0; f < frames; ++f) {
+    TrackOutput out;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    CHECK_TRUE(ok(method.step(static_cast<std::uint64_t>(f), frame_stamp(f), seq.frames[static_cast<std::size_t>(f)].views, out)));
+    cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
+    step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    outputs.push_back(out);
+  }
+  std::sort(step_ms.begin(), step_ms.end());
+  std::sort(cpu_ms.begin(), cpu_ms.end());
+  if (frames >= 10) std::printf("%s: median step %.1f ms wall, %.1f ms cpu (all threads) over %d frames\n", method.name(),
+              step_ms[step_ms.size() / 2], cpu_ms[cpu_ms.size() / 2], frames);
+  return outputs;
 }
 
-struct SlowSequence {
-  Rig rig = make_test_rig(3);
-  PersonDimensions person = test_person();
-  std::vector<Phi> truth;
-  std::vector<SyntheticViews> frames;
-  explicit SlowSequence(int count) {
-    truth.resize(static_cast<std::size_t>(count));
-    frames.resize(static_cast<std::size_t>(count));
-    for (int f = 0; f < count; ++f) {
-      truth[static_cast<std::size_t>(f)] = slow_pose(f);
-      ViewStyle style;
-      style.seed = 200 + static_cast<std::uint32_t>(f);
-      render_silhouettes(rig, person, truth[static_cast<std::size_t>(f)], style, frames[static_cast<std::size_t>(f)]);
-    }
-  }
-};
+// What every reference method refuses: at init parameters out of range (`with_bad_params`) and a
+// camera mask enabling none of the rig's cameras; a step of a method never initialised.
+inline void check_refuses_bad_input(TrackingMethod& with_bad_params, TrackingMethod& method) {
+  const Rig rig = make_test_rig(3);
+  std::string error;
+  CHECK_TRUE(with_bad_params.init(rig, test_person(), test_phi(), 0x7, error) == Status::kInvalidArgument);
+  CHECK_TRUE(method.init(rig, test_person(), test_phi(), 0x0, error) == Status::kInvalidArgument);
+  TrackOutput out;
+  const ImageView blank[capacity::kMaxCameras] = {};
+  CHECK_TRUE(method.step(0, 0, blank, out) == Status::kInvalidArgument);  // never initialised
+}
 
 // Grey images of one value (flat), for the no-NaN tests.
 struct FlatViews {

@@ -3,46 +3,18 @@
 // three-filter framework, it is deterministic, and it stays finite on images without any edge.
 #include <algorithm>
 #include <cfenv>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <vector>
 
 #include "moccd/reference/active_contour_method.hpp"
 #include "reference_fixtures.hpp"
+#include "test_length.hpp"
 
 #include <CppUTest/TestHarness.h>
 
 using namespace moccd;
 using namespace moccd::test;
-
-namespace {
-
-std::vector<TrackOutput> run_ac(ActiveContourMethod& method, const SlowSequence& seq, int frames) {
-  std::string error;
-  CHECK_TRUE(ok(method.init(seq.rig, seq.person, perturbed_start(seq.truth[0]), 0x7, error)));
-  std::vector<TrackOutput> outputs;
-  std::vector<double> step_ms, cpu_ms;
-  for (int f = 0; f < frames; ++f) {
-    TrackOutput out;
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::clock_t c0 = std::clock();
-    CHECK_TRUE(ok(method.step(static_cast<std::uint64_t>(f), stamp(f), seq.frames[static_cast<std::size_t>(f)].views, out)));
-    cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
-    step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    outputs.push_back(out);
-  }
-  std::sort(step_ms.begin(), step_ms.end());
-  std::sort(cpu_ms.begin(), cpu_ms.end());
-  if (frames >= 10) {
-    std::printf("ac: median step %.1f ms wall, %.1f ms cpu over %d frames\n", step_ms[step_ms.size() / 2],
-                cpu_ms[cpu_ms.size() / 2], frames);
-  }
-  return outputs;
-}
-
-}  // namespace
 
 TEST_GROUP(ActiveContour) {
   void teardown() override { std::feclearexcept(FE_UNDERFLOW); }
@@ -51,10 +23,11 @@ TEST_GROUP(ActiveContour) {
 // Measured with the defaults: from a start 4.7 cm off, mean error 0.5 cm over frames 5 to 19,
 // worst point 1.0 cm.
 TEST(ActiveContour, TracksASlowMotionFromACoarseStart) {
-  const int frames = kOptimisedBuild ? 20 : 2;
-  SlowSequence seq(frames);
+  // The slow builds run two frames: enough for finite output and a valid pose, not for accuracy.
+  const int frames = test_count(20, 2);
+  const SilhouetteSequence seq = slow_sequence(frames);
   ActiveContourMethod ac{ActiveContourParams{}};
-  const std::vector<TrackOutput> outputs = run_ac(ac, seq, frames);
+  const std::vector<TrackOutput> outputs = run_method(ac, seq, frames);
   double worst_late = 0, mean_late = 0;
   for (int f = 0; f < frames; ++f) {
     const TrackOutput& out = outputs[static_cast<std::size_t>(f)];
@@ -69,7 +42,7 @@ TEST(ActiveContour, TracksASlowMotionFromACoarseStart) {
       mean_late += (e.p1 + e.p2 + e.p3) / 3 / 15;
     }
   }
-  if (!kOptimisedBuild) return;
+  if (kShortTests) return;
   std::printf("ac: frames 5-19 mean %.4f m, worst %.4f m\n", mean_late, worst_late);
   CHECK_TRUE(mean_late < 0.015);
   CHECK_TRUE(worst_late < 0.03);
@@ -79,7 +52,7 @@ TEST(ActiveContour, TracksASlowMotionFromACoarseStart) {
 // worth raises it. (At the coarse scale 2 cm of depth changes it by 0.03 %: that scale only
 // brings the curve within reach of the fine one.)
 TEST(ActiveContour, EnergyIsLowestAtTheTruePose) {
-  SlowSequence seq(1);
+  const SilhouetteSequence seq = slow_sequence(1);
   ActiveContourMethod ac{ActiveContourParams{}};
   std::string error;
   CHECK_TRUE(ok(ac.init(seq.rig, seq.person, seq.truth[0], 0x7, error)));
@@ -108,11 +81,11 @@ TEST(ActiveContour, EnergyIsLowestAtTheTruePose) {
 }
 
 TEST(ActiveContour, IsDeterministic) {
-  SlowSequence seq(2);
+  const SilhouetteSequence seq = slow_sequence(2);
   ActiveContourMethod a{ActiveContourParams{}};
   ActiveContourMethod b{ActiveContourParams{}};
-  const std::vector<TrackOutput> ra = run_ac(a, seq, 2);
-  const std::vector<TrackOutput> rb = run_ac(b, seq, 2);
+  const std::vector<TrackOutput> ra = run_method(a, seq, 2);
+  const std::vector<TrackOutput> rb = run_method(b, seq, 2);
   for (int f = 0; f < 2; ++f) {
     for (int i = 0; i < kPhiDim; ++i) CHECK_TRUE(ra[static_cast<std::size_t>(f)].phi[i] == rb[static_cast<std::size_t>(f)].phi[i]);
     LONGS_EQUAL(ra[static_cast<std::size_t>(f)].winner, rb[static_cast<std::size_t>(f)].winner);
@@ -122,7 +95,7 @@ TEST(ActiveContour, IsDeterministic) {
 // Flat images: no edge, the energy is the internal terms alone; cameras without images: no fit
 // (state lost, no valid pose). Nothing is ever NaN, and the method picks the track up again.
 TEST(ActiveContour, StaysFiniteOnFlatAndBlankImages) {
-  SlowSequence seq(1);
+  const SilhouetteSequence seq = slow_sequence(1);
   FlatViews flat(seq.rig, 128);
   FlatViews black(seq.rig, 0);
   const ImageView blank[capacity::kMaxCameras] = {};
@@ -132,7 +105,7 @@ TEST(ActiveContour, StaysFiniteOnFlatAndBlankImages) {
   const ImageView* frames[] = {flat.views, black.views, blank, flat.views, blank, seq.frames[0].views};
   for (int f = 0; f < 6; ++f) {
     TrackOutput out;
-    CHECK_TRUE(ok(ac.step(static_cast<std::uint64_t>(f), stamp(f), frames[f], out)));
+    CHECK_TRUE(ok(ac.step(static_cast<std::uint64_t>(f), frame_stamp(f), frames[f], out)));
     CHECK_TRUE(output_finite(out));
     if (frames[f] == blank) {
       CHECK_FALSE(out.pose_valid);
@@ -148,16 +121,10 @@ TEST(ActiveContour, StaysFiniteOnFlatAndBlankImages) {
 }
 
 TEST(ActiveContour, RefusesBadParametersAndRigs) {
-  const Rig rig = make_test_rig(3);
-  std::string error;
   ActiveContourParams params;
   params.scale_count = 0;
   ActiveContourMethod none{params};
-  CHECK_TRUE(none.init(rig, test_person(), test_phi(), 0x7, error) == Status::kInvalidArgument);
   ActiveContourMethod ac{ActiveContourParams{}};
-  CHECK_TRUE(ac.init(rig, test_person(), test_phi(), 0x0, error) == Status::kInvalidArgument);
-  TrackOutput out;
-  const ImageView blank[capacity::kMaxCameras] = {};
-  CHECK_TRUE(ac.step(0, 0, blank, out) == Status::kInvalidArgument);  // never initialised
+  check_refuses_bad_input(none, ac);
   STRCMP_EQUAL("ac", make_active_contour_method(ActiveContourParams{})->name());
 }

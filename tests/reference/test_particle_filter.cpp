@@ -3,8 +3,6 @@
 // on images without any edge.
 #include <algorithm>
 #include <cfenv>
-#include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -13,36 +11,12 @@
 #include "moccd/reference/curve_points.hpp"
 #include "moccd/reference/particle_filter_method.hpp"
 #include "reference_fixtures.hpp"
+#include "test_length.hpp"
 
 #include <CppUTest/TestHarness.h>
 
 using namespace moccd;
 using namespace moccd::test;
-
-namespace {
-
-std::vector<TrackOutput> run_method(TrackingMethod& method, const SlowSequence& seq, int frames) {
-  std::string error;
-  CHECK_TRUE(ok(method.init(seq.rig, seq.person, perturbed_start(seq.truth[0]), 0x7, error)));
-  std::vector<TrackOutput> outputs;
-  std::vector<double> step_ms, cpu_ms;
-  for (int f = 0; f < frames; ++f) {
-    TrackOutput out;
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::clock_t c0 = std::clock();
-    CHECK_TRUE(ok(method.step(static_cast<std::uint64_t>(f), stamp(f), seq.frames[static_cast<std::size_t>(f)].views, out)));
-    cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
-    step_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    outputs.push_back(out);
-  }
-  std::sort(step_ms.begin(), step_ms.end());
-  std::sort(cpu_ms.begin(), cpu_ms.end());
-  if (frames >= 10) std::printf("%s: median step %.1f ms wall, %.1f ms cpu (all threads) over %d frames\n", method.name(),
-              step_ms[step_ms.size() / 2], cpu_ms[cpu_ms.size() / 2], frames);
-  return outputs;
-}
-
-}  // namespace
 
 TEST_GROUP(ReferenceCurve) {
   void teardown() override { std::feclearexcept(FE_UNDERFLOW); }
@@ -78,13 +52,14 @@ TEST_GROUP(ParticleFilter) {
 // Measured with the defaults: mean error 1.9 cm over frames 10 to 19, worst point 4.5 cm (depth
 // is the weak direction: one pixel of disparity over the 10 cm baseline is 2.4 cm at 1.2 m).
 TEST(ParticleFilter, TracksASlowMotionFromACoarseStart) {
-  const int frames = kOptimisedBuild ? 20 : 2;
-  SlowSequence seq(frames);
+  // The slow builds run two frames: enough for finite output and a valid pose, not for accuracy.
+  const int frames = test_count(20, 2);
+  const SilhouetteSequence seq = slow_sequence(frames);
   ParticleFilterParams params;
-  if (!kOptimisedBuild) params.particles = 500;
+  if (kShortTests) params.particles = 500;
   ParticleFilterMethod pf{params};
   const std::vector<TrackOutput> outputs = run_method(pf, seq, frames);
-  const PointErrors start = point_errors(perturbed_start(seq.truth[0]), seq.truth[0], seq.person);
+  const PointErrors start = point_errors(coarse_start(seq.truth[0]), seq.truth[0], seq.person);
   double worst_late = 0, mean_late = 0;
   for (int f = 0; f < frames; ++f) {
     const TrackOutput& out = outputs[static_cast<std::size_t>(f)];
@@ -98,14 +73,14 @@ TEST(ParticleFilter, TracksASlowMotionFromACoarseStart) {
       mean_late += (e.p1 + e.p2 + e.p3) / 3 / 10;
     }
   }
-  if (!kOptimisedBuild) return;
+  if (kShortTests) return;
   std::printf("pf: start error %.3f m, frames 10-19 mean %.3f m, worst %.3f m\n", start.max(), mean_late, worst_late);
   CHECK_TRUE(mean_late < 0.03);
   CHECK_TRUE(worst_late < 0.07);
 }
 
 TEST(ParticleFilter, UsesTheConfiguredNumberOfParticles) {
-  SlowSequence seq(2);
+  const SilhouetteSequence seq = slow_sequence(2);
   ParticleFilterParams params;
   params.particles = 777;
   ParticleFilterMethod pf{params};
@@ -125,7 +100,7 @@ TEST(ParticleFilter, UsesTheConfiguredNumberOfParticles) {
 
 // Same seed, same result, whatever the number of threads; another seed gives another cloud.
 TEST(ParticleFilter, IsDeterministicWithAFixedSeed) {
-  SlowSequence seq(3);
+  const SilhouetteSequence seq = slow_sequence(3);
   ParticleFilterParams params;
   params.particles = 500;
   params.threads = 1;
@@ -160,7 +135,7 @@ TEST(ParticleFilter, StaysFiniteOnFlatAndBlankImages) {
   const ImageView* frames[] = {flat.views, black.views, blank, flat.views, blank};
   for (int f = 0; f < 5; ++f) {
     TrackOutput out;
-    CHECK_TRUE(ok(pf.step(static_cast<std::uint64_t>(f), stamp(f), frames[f], out)));
+    CHECK_TRUE(ok(pf.step(static_cast<std::uint64_t>(f), frame_stamp(f), frames[f], out)));
     CHECK_TRUE(output_finite(out));
     CHECK_TRUE(out.pose_valid);
     DOUBLES_EQUAL(0, out.separation, 0);  // no sample point found an edge
@@ -169,16 +144,10 @@ TEST(ParticleFilter, StaysFiniteOnFlatAndBlankImages) {
 }
 
 TEST(ParticleFilter, RefusesBadParametersAndRigs) {
-  const Rig rig = make_test_rig(3);
-  std::string error;
   ParticleFilterParams params;
   params.particles = 0;
   ParticleFilterMethod none{params};
-  CHECK_TRUE(none.init(rig, test_person(), test_phi(), 0x7, error) == Status::kInvalidArgument);
   ParticleFilterMethod pf{ParticleFilterParams{}};
-  CHECK_TRUE(pf.init(rig, test_person(), test_phi(), 0x0, error) == Status::kInvalidArgument);
-  TrackOutput out;
-  const ImageView blank[capacity::kMaxCameras] = {};
-  CHECK_TRUE(pf.step(0, 0, blank, out) == Status::kInvalidArgument);  // never initialised
+  check_refuses_bad_input(none, pf);
   STRCMP_EQUAL("pf", make_particle_filter_method(ParticleFilterParams{})->name());
 }

@@ -13,7 +13,7 @@
 #include "moccd/hal/frozen_frame.hpp"
 #include "moccd/io/rig_io.hpp"
 #include "moccd/io/sequence.hpp"
-#include "synthetic_views.hpp"
+#include "silhouette_sequences.hpp"
 
 namespace moccd {
 namespace test {
@@ -88,26 +88,9 @@ const bool kFolderMadeBeforeTests = false;  // the replay tests are not built (s
 
 }  // namespace
 
-Phi replay_truth(int frame) {
-  const double t = frame / kReplayFps;
-  Phi phi = test_phi();
-  phi[kBeta2] += 0.35 * std::sin(2 * M_PI * t / 0.8);
-  phi[kAlpha2] += 0.15 * std::sin(2 * M_PI * t / 0.8);
-  phi[kP1x] += 0.02 * std::sin(2 * M_PI * t / 1.6);
-  return phi;
-}
+Phi replay_truth(int frame) { return screw_pose(frame); }
 
-Phi replay_init() {
-  Phi init = replay_truth(0);
-  init[kP1x] += 0.03;
-  init[kP1y] -= 0.02;
-  init[kP1z] += 0.03;
-  init[kAlpha1] += 0.06;
-  init[kBeta2] -= 0.06;
-  init[kR1] = 0.05;
-  init[kR4] = 0.045;
-  return init;
-}
+Phi replay_init() { return coarse_start(replay_truth(0)); }
 
 bool light_tracker() { return std::getenv("MOCCD_RELIABILITY_LIGHT") != nullptr; }
 

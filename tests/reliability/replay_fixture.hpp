@@ -14,17 +14,19 @@
 #include "moccd/track_output.hpp"
 #include "moccd/tracker.hpp"
 #include "moccd/types.hpp"
+#include "silhouette_sequences.hpp"
 
 namespace moccd {
 namespace test {
 
 inline constexpr int kReplayFrames = 32;
-inline constexpr double kReplayFps = 25;
+inline constexpr double kReplayFps = kSequenceFps;
 
-// True pose of every frame of the replay.
+// True pose of every frame of the replay: screw_pose() of silhouette_sequences.hpp.
 Phi replay_truth(int frame);
 
-// The coarse initial pose the sequence gives (a few cm and degrees off frame 0's truth).
+// The coarse initial pose the sequence gives (a few cm and degrees off frame 0's truth):
+// coarse_start() of silhouette_sequences.hpp.
 Phi replay_init();
 
 // The sequence folder, rendered and written on first use (before any test runs, see the .cpp),

@@ -6,7 +6,7 @@
 
 #include "heap_counter.hpp"
 #include "moccd/tracker.hpp"
-#include "synthetic_views.hpp"
+#include "silhouette_sequences.hpp"
 #include "test_length.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -14,68 +14,20 @@
 using namespace moccd;
 using namespace moccd::test;
 
-namespace {
-
-constexpr double kFps = 25;
-
-// Screw tightening: the hand turns back and forth about the forearm while the forearm sways a
-// little; a reversal every 0.4 s with a smooth (sinusoidal) velocity profile.
-Phi screw_pose(int frame) {
-  const double t = frame / kFps;
-  Phi phi = test_phi();
-  phi[kBeta2] += 0.35 * std::sin(2 * M_PI * t / 0.8);
-  phi[kAlpha2] += 0.15 * std::sin(2 * M_PI * t / 0.8);
-  phi[kP1x] += 0.02 * std::sin(2 * M_PI * t / 1.6);
-  return phi;
-}
-
-struct Sequence {
-  Rig rig = make_test_rig(3);
-  PersonDimensions person = test_person();
-  std::vector<Phi> truth;
-  std::vector<SyntheticViews> frames;
-  explicit Sequence(int count) {
-    truth.resize(count);
-    frames.resize(count);
-    for (int f = 0; f < count; ++f) {
-      truth[f] = screw_pose(f);
-      ViewStyle style;
-      style.seed = 100 + f;
-      render_silhouettes(rig, person, truth[f], style, frames[f]);
-    }
-  }
-};
-
-Phi coarse_init(const Phi& truth) {
-  Phi init = truth;
-  init[kP1x] += 0.03;
-  init[kP1y] -= 0.02;
-  init[kP1z] += 0.03;
-  init[kAlpha1] += 0.06;
-  init[kBeta2] -= 0.06;
-  init[kR1] = 0.05;
-  init[kR4] = 0.045;
-  return init;
-}
-
-std::uint64_t stamp(int frame) { return static_cast<std::uint64_t>(frame * 1e9 / kFps); }
-
-}  // namespace
-
 TEST_GROUP(TrackerLoop) {
   void teardown() override { std::feclearexcept(FE_UNDERFLOW); }
 };
 
 TEST(TrackerLoop, TracksAScrewMotionThroughItsReversals) {
   const int frames = test_count(40, 20);  // four reversals, two in the slow builds
-  Sequence seq(frames);
+  SilhouetteSequence seq(frames, screw_pose, 100);
   Tracker tracker;
   Message error;
-  CHECK_TRUE(ok(tracker.init(TrackerConfig{}, seq.rig, seq.person, coarse_init(seq.truth[0]), error)));
+  CHECK_TRUE(ok(tracker.init(TrackerConfig{}, seq.rig, seq.person, coarse_start(seq.truth[0]), error)));
   double worst = 0;
   for (int f = 0; f < frames; ++f) {
     TrackOutput out;
-    CHECK_TRUE(ok(tracker.step(f, stamp(f), seq.frames[f].views, out)));
+    CHECK_TRUE(ok(tracker.step(f, frame_stamp(f), seq.frames[f].views, out)));
     CHECK_TRUE(out.state == TrackState::kTracking);
     CHECK_TRUE(out.pose_valid);
     const PointErrors e = point_errors(out.phi, seq.truth[f], seq.person);
@@ -86,7 +38,7 @@ TEST(TrackerLoop, TracksAScrewMotionThroughItsReversals) {
 }
 
 TEST(TrackerLoop, TurnsLostAtOnceWhenTheImagesGoBlankAndRecovers) {
-  Sequence seq(30);
+  SilhouetteSequence seq(30, screw_pose, 100);
   SyntheticViews blank;
   ViewStyle flat;
   flat.limb = flat.background;
@@ -95,12 +47,12 @@ TEST(TrackerLoop, TurnsLostAtOnceWhenTheImagesGoBlankAndRecovers) {
   config.reinitialisation = Reinitialisation::kLastGood;
   Tracker tracker;
   Message error;
-  CHECK_TRUE(ok(tracker.init(config, seq.rig, seq.person, coarse_init(seq.truth[0]), error)));
+  CHECK_TRUE(ok(tracker.init(config, seq.rig, seq.person, coarse_start(seq.truth[0]), error)));
   int first_lost = -1, recovered = -1;
   for (int f = 0; f < 30; ++f) {
     const bool covered = f >= 10 && f < 16;
     TrackOutput out;
-    tracker.step(f, stamp(f), covered ? blank.views : seq.frames[f].views, out);
+    tracker.step(f, frame_stamp(f), covered ? blank.views : seq.frames[f].views, out);
     if (covered) {
       CHECK_FALSE(out.pose_valid);
       CHECK_TRUE(out.state == TrackState::kLost);
@@ -118,15 +70,15 @@ TEST(TrackerLoop, TurnsLostAtOnceWhenTheImagesGoBlankAndRecovers) {
 }
 
 TEST(TrackerLoop, AMissingCameraDegradesButKeepsThePose) {
-  Sequence seq(12);
+  SilhouetteSequence seq(12, screw_pose, 100);
   Tracker tracker;
   Message error;
-  CHECK_TRUE(ok(tracker.init(TrackerConfig{}, seq.rig, seq.person, coarse_init(seq.truth[0]), error)));
+  CHECK_TRUE(ok(tracker.init(TrackerConfig{}, seq.rig, seq.person, coarse_start(seq.truth[0]), error)));
   for (int f = 0; f < 12; ++f) {
     ImageView views[3] = {seq.frames[f].views[0], seq.frames[f].views[1], seq.frames[f].views[2]};
     if (f >= 6) views[1] = ImageView{};
     TrackOutput out;
-    tracker.step(f, stamp(f), views, out);
+    tracker.step(f, frame_stamp(f), views, out);
     if (f >= 6) {
       CHECK_TRUE(out.state == TrackState::kDegraded);
       CHECK_TRUE(out.pose_valid);
@@ -136,19 +88,19 @@ TEST(TrackerLoop, AMissingCameraDegradesButKeepsThePose) {
 }
 
 TEST(TrackerLoop, ZeroHeapOverManyFrames) {
-  Sequence seq(8);
+  SilhouetteSequence seq(8, screw_pose, 100);
   Tracker tracker;
   Message error;
-  CHECK_TRUE(ok(tracker.init(TrackerConfig{}, seq.rig, seq.person, coarse_init(seq.truth[0]), error)));
+  CHECK_TRUE(ok(tracker.init(TrackerConfig{}, seq.rig, seq.person, coarse_start(seq.truth[0]), error)));
   TrackOutput out;
-  tracker.step(0, stamp(0), seq.frames[0].views, out);
+  tracker.step(0, frame_stamp(0), seq.frames[0].views, out);
   HeapCounter heap;
-  for (int f = 1; f < test_count(200, 40); ++f) tracker.step(f, stamp(f), seq.frames[f % 8].views, out);
+  for (int f = 1; f < test_count(200, 40); ++f) tracker.step(f, frame_stamp(f), seq.frames[f % 8].views, out);
   LONGS_EQUAL(0, heap.allocations());
 }
 
 TEST(TrackerLoop, RejectsABadConfiguration) {
-  Sequence seq(1);
+  SilhouetteSequence seq(1, screw_pose, 100);
   Tracker tracker;
   Message error;
   TrackerConfig twice;
