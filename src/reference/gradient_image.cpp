@@ -10,6 +10,18 @@ namespace {
 
 int clamp_index(int i, int n) { return i < 0 ? 0 : (i >= n ? n - 1 : i); }
 
+// Gives `out` the size of `image` and returns its pixel count; an invalid view clears `out` and
+// gives 0.
+std::size_t size_like(const ImageView& image, GradientImage& out) {
+  if (!image.valid() || image.max_value == 0) {
+    out.clear();
+    return 0;
+  }
+  out.width = image.width;
+  out.height = image.height;
+  return static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+}
+
 }  // namespace
 
 Real GradientImage::magnitude_at(Real x, Real y) const {
@@ -26,15 +38,10 @@ Real GradientImage::magnitude_at(Real x, Real y) const {
 }
 
 void sobel_gradient(const ImageView& image, GradientImage& out) {
-  if (!image.valid() || image.max_value == 0) {
-    out.clear();
-    return;
-  }
+  const std::size_t n = size_like(image, out);
+  if (n == 0) return;
   const int w = image.width;
   const int h = image.height;
-  out.width = w;
-  out.height = h;
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   out.gx.resize(n);
   out.gy.resize(n);
   const float scale = 1.0f / (8.0f * static_cast<float>(image.max_value));
@@ -57,15 +64,13 @@ void sobel_gradient(const ImageView& image, GradientImage& out) {
 
 void smoothed_gradient_magnitude(const ImageView& image, Real sigma_px, std::vector<float>& scratch,
                                  GradientImage& out) {
-  if (!image.valid() || image.max_value == 0 || !(sigma_px > 0)) {
+  const std::size_t n = size_like(image, out);
+  if (n == 0 || !(sigma_px > 0)) {
     out.clear();
     return;
   }
   const int w = image.width;
   const int h = image.height;
-  out.width = w;
-  out.height = h;
-  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   const int radius = std::max(1, static_cast<int>(std::ceil(3 * sigma_px)));
   std::vector<float> kernel(static_cast<std::size_t>(2 * radius + 1));
   float sum = 0;
