@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "render/hand_shape.hpp"
+#include "render/rotations.hpp"
 
 namespace moccd {
 namespace render {
@@ -19,22 +20,6 @@ constexpr double kHitDistance = 1e-4;
 constexpr double kStepFactor = 0.8;
 constexpr int kMaxSteps = 160;
 constexpr int kMaxCandidates = 40;
-
-Mat3 rot_x(double a) {
-  Mat3 m;
-  m << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
-  return m;
-}
-Mat3 rot_y(double a) {
-  Mat3 m;
-  m << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
-  return m;
-}
-Mat3 rot_z(double a) {
-  Mat3 m;
-  m << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
-  return m;
-}
 
 // A world->local rotation whose local x is `axis`, with local y as close as possible to `up`.
 Mat3 frame_along(const Vec3& axis, const Vec3& up) {
@@ -187,11 +172,11 @@ void Actor::set_pose(const ActorPose& pose) {
   primitives_.clear();
   const double g = person_.girth;
   const double fl = person_.forearm_length;
-  const Mat3 R_forearm = rot_z(pose.beta1) * rot_y(pose.alpha1) * rot_x(pose.roll);
+  const Mat3 R_forearm = rotation_z(pose.beta1) * rotation_y(pose.alpha1) * rotation_x(pose.roll);
   const Vec3 u = R_forearm.col(0);
   const Vec3 p1 = pose.elbow;
   const Vec3 p2 = p1 + fl * u;
-  const Mat3 R_hand = R_forearm * rot_y(pose.wrist_flexion) * rot_z(pose.wrist_deviation);
+  const Mat3 R_hand = R_forearm * rotation_y(pose.wrist_flexion) * rotation_z(pose.wrist_deviation);
   points_.p1 = p1;
   points_.p2 = p2;
   points_.p3 = p2 + R_hand * tip_hand_;

@@ -2,13 +2,12 @@
 
 #include <cmath>
 
+#include "moccd/angles.hpp"
 #include "render/random.hpp"
 
 namespace moccd {
 namespace render {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double minimum_jerk(double s) { return s * s * s * (10 - 15 * s + 6 * s * s); }
 

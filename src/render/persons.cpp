@@ -2,19 +2,6 @@
 
 namespace moccd {
 namespace render {
-namespace {
-
-Material make_material(Material::Pattern pattern, double albedo, double contrast, double scale) {
-  Material m;
-  m.pattern = pattern;
-  m.albedo = albedo;
-  m.contrast = contrast;
-  m.scale = scale;
-  return m;
-}
-
-}  // namespace
-
 Person make_person(int index) {
   using P = Material::Pattern;
   Person p;

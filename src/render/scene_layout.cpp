@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "render/random.hpp"
+#include "render/rotations.hpp"
 
 namespace moccd {
 namespace render {
@@ -22,27 +23,6 @@ Material photo_material(const PhotoLibrary& photos, Random& r, double albedo = 0
   m.pattern = Material::Pattern::kPhoto;
   m.photo = photos.photo(static_cast<int>(r.next() % static_cast<std::uint64_t>(photos.size())));
   m.albedo = albedo;
-  return m;
-}
-
-Material paint(Material::Pattern pattern, double albedo, double contrast, double scale) {
-  Material m;
-  m.pattern = pattern;
-  m.albedo = albedo;
-  m.contrast = contrast;
-  m.scale = scale;
-  return m;
-}
-
-Mat3 rotation_y(double a) {
-  Mat3 m;
-  m << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
-  return m;
-}
-
-Mat3 rotation_z(double a) {
-  Mat3 m;
-  m << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
   return m;
 }
 
@@ -83,11 +63,11 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
 
   // Wall, floor and ceiling: big enough that every ray ends somewhere.
   scene.quads.push_back(Quad{Vec3(-6, -4, wall_z), Vec3(12, 0, 0), Vec3(0, 4 + floor_y, 0),
-                             paint(Material::Pattern::kConcrete, r.uniform(0.45, 0.6), 0.25, 0.35)});
+                             make_material(Material::Pattern::kConcrete, r.uniform(0.45, 0.6), 0.25, 0.35)});
   scene.quads.push_back(Quad{Vec3(-6, floor_y, 0.2), Vec3(12, 0, 0), Vec3(0, 0, wall_z - 0.2),
-                             paint(Material::Pattern::kConcrete, r.uniform(0.25, 0.4), 0.35, 0.25)});
+                             make_material(Material::Pattern::kConcrete, r.uniform(0.25, 0.4), 0.35, 0.25)});
   scene.quads.push_back(Quad{Vec3(-6, -4, 0.2), Vec3(12, 0, 0), Vec3(0, 0, wall_z),
-                             paint(Material::Pattern::kUniform, 0.6, 0, 1)});
+                             make_material(Material::Pattern::kUniform, 0.6, 0, 1)});
 
   // Posters: a dense, overlapping collage over the visible part of the wall.
   const double half_width = 0.68 * wall_z, half_height = 0.52 * wall_z;
@@ -117,8 +97,8 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
     Box table;
     table.center = Vec3(left + 0.5 * length, top + 0.02, 0.5 * (front + back));
     table.half = Vec3(0.5 * length, 0.02, 0.5 * (back - front));
-    table.material = (r.next() & 1) ? paint(Material::Pattern::kStripes, r.uniform(0.3, 0.55), 0.12, 0.02)
-                                    : paint(Material::Pattern::kConcrete, r.uniform(0.3, 0.7), 0.3, 0.08);
+    table.material = (r.next() & 1) ? make_material(Material::Pattern::kStripes, r.uniform(0.3, 0.55), 0.12, 0.02)
+                                    : make_material(Material::Pattern::kConcrete, r.uniform(0.3, 0.7), 0.3, 0.08);
     scene.boxes.push_back(table);
   }
 
@@ -134,7 +114,7 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
     b.half = Vec3(r.uniform(0.05, 0.18), r.uniform(0.05, 0.18), r.uniform(0.05, 0.15));
     b.axes = rotation_y(r.uniform(-0.7, 0.7)) * rotation_z(r.uniform(-0.15, 0.15));
     b.material = (r.next() & 1) ? photo_material(photos, r, r.uniform(0.35, 0.65))
-                                : paint(Material::Pattern::kUniform, r.uniform(0.1, 0.9), 0, 1);
+                                : make_material(Material::Pattern::kUniform, r.uniform(0.1, 0.9), 0, 1);
     scene.boxes.push_back(b);
   }
   // Pipes and posts: long vertical or slanted cylinders.
@@ -146,7 +126,7 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
     p.axis = Vec3(r.uniform(-0.25, 0.25), -1, r.uniform(-0.1, 0.1)).normalized();
     p.radius = r.uniform(0.012, 0.05);
     p.length = floor_y + 1.5;
-    p.material = paint(Material::Pattern::kUniform, r.uniform(0.1, 0.95), 0, 1);
+    p.material = make_material(Material::Pattern::kUniform, r.uniform(0.1, 0.95), 0, 1);
     p.material.specular = r.uniform(0.0, 0.4);
     scene.cylinders.push_back(p);
   }
@@ -158,7 +138,7 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
     b.center = Vec3(c.x() + r.uniform(-0.3, 0.4) * z, c.y() + r.uniform(-0.3, 0.3) * z, z);
     b.half = Vec3(r.uniform(0.4, 1.0), r.uniform(0.008, 0.025), 0.02);
     b.axes = rotation_z(r.uniform(-0.5, 0.5)) * rotation_y(r.uniform(-0.3, 0.3));
-    b.material = paint(Material::Pattern::kUniform, (r.next() & 1) ? r.uniform(0.05, 0.2) : r.uniform(0.75, 0.95), 0, 1);
+    b.material = make_material(Material::Pattern::kUniform, (r.next() & 1) ? r.uniform(0.05, 0.2) : r.uniform(0.75, 0.95), 0, 1);
     scene.boxes.push_back(b);
   }
   return scene;

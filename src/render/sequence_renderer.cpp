@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "moccd/angles.hpp"
 #include "moccd/io/rig_io.hpp"
 #include "moccd/io/sequence.hpp"
 #include "render/persons.hpp"
@@ -28,7 +29,6 @@ namespace moccd {
 namespace render {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 bool make_dir(const std::string& path, std::string& error) {

@@ -48,6 +48,16 @@ struct Material {
   const PhotoTexture* photo = nullptr;
 };
 
+// A patterned material without photograph or highlight.
+inline Material make_material(Material::Pattern pattern, double albedo, double contrast, double scale) {
+  Material m;
+  m.pattern = pattern;
+  m.albedo = albedo;
+  m.contrast = contrast;
+  m.scale = scale;
+  return m;
+}
+
 // Reflectance of a material at a point given in the surface's own frame (`local`) and its
 // surface coordinates (`uv`, photographs only).
 double reflectance(const Material& material, const Vec3& local, double u, double v);
