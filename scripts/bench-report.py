@@ -122,6 +122,46 @@ def callgrind_functions(path, count):
     return rows[:count]
 
 
+def read_csv_rows(path):
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        header = f.readline().rstrip("\n").split(",")
+        return [dict(zip(header, line.rstrip("\n").split(","))) for line in f if line.strip()]
+
+
+def precision_results(d):
+    """The float-against-double runs of scripts/bench.sh (build/bench/precision), or None."""
+    p = os.path.join(d, "precision")
+    if not os.path.isdir(p):
+        return None
+    r = {"cpu": {}, "info": {}, "rows": {}, "eval": {}}
+    for kind in ("double", "float"):
+        r["cpu"][kind] = []
+        for rnd in (1, 2, 3):
+            info = read_keys(os.path.join(p, f"{kind}.{rnd}.txt"))
+            if "cpu_median_ms" in info:
+                r["cpu"][kind].append(float(info["cpu_median_ms"]) * 1e-3)
+                r["info"][kind] = info
+        r["rows"][kind] = read_csv_rows(os.path.join(p, f"{kind}.1.csv"))
+        path = os.path.join(p, f"eval.{kind}.json")
+        if os.path.exists(path):
+            r["eval"][kind] = json.load(open(path))
+    r["ir_float"] = callgrind_total(os.path.join(p, "callgrind.float.3.out"))
+    r["suite"] = read_keys(os.path.join(p, "suite.txt"))
+    return r
+
+
+def mean_point_errors(report):
+    """Mean over the scored sequences of each point's mean error (m)."""
+    out = {}
+    for seq in report.get("sequences", []):
+        for point, value in (seq.get("mean_error_m") or {}).items():
+            if value is not None:
+                out.setdefault(point, []).append(value)
+    return {k: sum(v) / len(v) for k, v in out.items()}
+
+
 def short_name(name, width=90):
     return name if len(name) <= width else name[: width - 3] + "..."
 
@@ -246,8 +286,14 @@ def main():
               f"{filters} equal jobs on 2 threads can reach at most {ideal:.1f}x) | "
               f"{'yes' if s[0] >= 0.85 * ideal else 'no'} (see the control below) |")
     w(f"| working memory reported, frame pool separate | see [Working memory](#working-memory) | yes |")
-    w("| float against double, speed and accuracy | not measured: `Real` is double throughout the core, which "
-      "this work did not change | no |")
+    prec = precision_results(d)
+    if prec and prec["cpu"]["double"] and prec["cpu"]["float"]:
+        dm = statistics.median(prec["cpu"]["double"])
+        fm = statistics.median(prec["cpu"]["float"])
+        w(f"| float against double, speed and accuracy | float {fmt_time(fm)} against double {fmt_time(dm)} CPU a "
+          f"frame ({100 * (fm / dm - 1):+.1f} %); accuracy: see [Float against double](#float-against-double) | yes |")
+    else:
+        w("| float against double, speed and accuracy | not measured (no float build ran) | no |")
     w("| the accuracy/speed curve of K, window, iterations | the time curves are below; accuracy only as the "
       "share of frames in state tracking on this one sequence, not the evaluation's error figures | partly |")
     w("")
@@ -490,6 +536,75 @@ def main():
     w("")
 
     # --- Memory ---
+    w("## Float against double")
+    w("")
+    if prec and prec["cpu"]["double"] and prec["cpu"]["float"]:
+        float_default = "MOCCD_PIXEL_FLOAT" in flags
+        w("The MOCCD's per-pixel arithmetic (the bilinear samples, the weights and moments of the local "
+          "statistics, the normal sums) in float (`PixelReal`, a build with `-DMOCCD_PIXEL_FLOAT=ON`, in "
+          "`build/bench-float`) against double (the host preset). Positions along the normals and "
+          "everything per sample point stay double in both. Speed: `moccd-bench-frames --frames 300 "
+          "--filters 3` of the two builds, alternated three times, and callgrind as above.")
+        w("")
+        w("| | double | float | float / double |")
+        w("|---|---|---|---|")
+        dcpu, fcpu = prec["cpu"]["double"], prec["cpu"]["float"]
+        dm, fm = statistics.median(dcpu), statistics.median(fcpu)
+        w(f"| CPU a frame, median of the frame loop, over 3 runs | {fmt_spread(dcpu)} | {fmt_spread(fcpu)} "
+          f"| {fm / dm:.3f} |")
+        ir_d = callgrind_total(os.path.join(d, "callgrind.3.out"))
+        if ir_d and prec["ir_float"] and frames_cg:
+            w(f"| instructions a frame (callgrind, {frames_cg} frames) | {ir_d / frames_cg / 1e6:.2f} million | "
+              f"{prec['ir_float'] / frames_cg / 1e6:.2f} million | {prec['ir_float'] / ir_d:.3f} |")
+        di, fi = prec["info"].get("double", {}), prec["info"].get("float", {})
+        w(f"| MOCCD iterations a frame, share of frames tracking | {di.get('iterations_per_frame', '?')}, "
+          f"{di.get('tracking_share', '?')} | {fi.get('iterations_per_frame', '?')}, {fi.get('tracking_share', '?')} | |")
+        ev = prec["eval"]
+        if "double" in ev and "float" in ev:
+            de, fe = ev["double"], ev["float"]
+            w(f"| recognition rate, standard suite ({prec['suite'].get('suite_sequences', '?')} sequences, "
+              f"`moccd-eval`) | {100 * de['recognition_rate']:.1f} % | {100 * fe['recognition_rate']:.1f} % | |")
+            w(f"| lost frames of {de.get('frames', '?')} | {de['lost_frames']} | {fe['lost_frames']} | |")
+            dp, fp = mean_point_errors(de), mean_point_errors(fe)
+            for point in dp:
+                if point in fp:
+                    w(f"| mean error of {point}, mean over the sequences | {100 * dp[point]:.2f} cm | "
+                      f"{100 * fp[point]:.2f} cm | |")
+        else:
+            w(f"| standard suite | not evaluated: no complete sequence in `{prec['suite'].get('suite', '?')}` "
+              "(scripts/make-benchmark.sh, or --suite DIR) | | |")
+        w("")
+        rows_d, rows_f = prec["rows"]["double"], prec["rows"]["float"]
+        n = min(len(rows_d), len(rows_f))
+        if n:
+            groups = (("position p1 (m)", range(0, 3)), ("angles (rad)", range(3, 7)), ("radii (m)", range(7, 9)))
+            same_state = sum(1 for a, b in zip(rows_d, rows_f) if a["state"] == b["state"])
+            first_diff = next((i for i, (a, b) in enumerate(zip(rows_d, rows_f))
+                               if any(a[f"phi_{k}"] != b[f"phi_{k}"] for k in range(9))), None)
+            parts = []
+            for label, ks in groups:
+                diffs = [max(abs(float(a[f"phi_{k}"]) - float(b[f"phi_{k}"])) for k in ks)
+                         for a, b in zip(rows_d[:n], rows_f[:n])]
+                parts.append(f"{label}: median {statistics.median(diffs):.2g}, largest {max(diffs):.2g}")
+            w(f"The reported phi of the two builds, frame by frame over the {n} frames of the run above "
+              f"(the three-filter tracker on `{meta.get('sequence', '?')}`, replayed in a loop): {'; '.join(parts)}. "
+              f"Same state in {same_state} of {n} frames; "
+              + (f"the first frame that differs at all is frame {first_diff}." if first_diff is not None
+                 else "no frame differs.")
+              + " The tracker feeds each frame's fit into the next frame's prior, so a difference, once "
+              "there, is carried along the sequence.")
+            w("")
+        w(f"Built by default: {'float' if float_default else 'double'} (`MOCCD_PIXEL_FLOAT` "
+          f"{'ON' if float_default else 'OFF'}). Float pays only if it is faster and the accuracy is unchanged "
+          "within what these runs can show: here float takes "
+          f"{100 * (fm / dm - 1):+.1f} % of CPU time"
+          + (f" and {100 * (prec['ir_float'] / ir_d - 1):+.1f} % of instructions" if ir_d and prec["ir_float"] else "")
+          + ". The pixel loops are scalar (no -march, no fast-math: the compiler neither vectorises the sums "
+          "nor reorders them), where float and double arithmetic cost the same, so float saves only memory "
+          "traffic and the conversions of the float profile.")
+    else:
+        w("Not measured: the float build did not run (see scripts/bench.sh).")
+    w("")
     w("## Working memory")
     w("")
     st = int(ctx.get("sizeof_tracker", "0"))

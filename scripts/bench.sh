@@ -5,10 +5,14 @@
 # writes docs/performance.md. Every figure in that file comes from here.
 #
 # Usage: scripts/bench.sh [--sequence NAME] [--repetitions N] [--long-frames N] [--no-aarch64]
+#                         [--suite DIR]
 #   --sequence NAME   sequence of the short suite to benchmark on (default s13_pointing_pointing)
 #   --repetitions N   repetitions of every Google Benchmark (default 5)
 #   --long-frames N   frames of the long run, the replay looped (default 900)
 #   --no-aarch64      skip the cross build and its instruction counts under qemu
+#   --suite DIR       rendered standard suite (scripts/make-benchmark.sh) on which the float build's
+#                     accuracy is compared with the double build's (default out/benchmark; skipped
+#                     when it holds no complete sequence)
 # Run it on a machine as quiet as you can get: the report records the load average at start and
 # end. Timed runs are not niced.
 set -euo pipefail
@@ -18,13 +22,15 @@ sequence=s13_pointing_pointing
 repetitions=5
 long_frames=900
 aarch64=1
+suite=out/benchmark
 while [ $# -gt 0 ]; do
   case "$1" in
     --sequence) sequence=$2; shift 2 ;;
     --repetitions) repetitions=$2; shift 2 ;;
     --long-frames) long_frames=$2; shift 2 ;;
     --no-aarch64) aarch64=0; shift ;;
-    *) echo "usage: scripts/bench.sh [--sequence NAME] [--repetitions N] [--long-frames N] [--no-aarch64]" >&2
+    --suite) suite=$2; shift 2 ;;
+    *) echo "usage: scripts/bench.sh [--sequence NAME] [--repetitions N] [--long-frames N] [--no-aarch64] [--suite DIR]" >&2
        exit 2 ;;
   esac
 done
@@ -48,7 +54,7 @@ meta=$out/meta.txt
 jobs=$(( $(nproc) < 2 ? $(nproc) : 2 ))
 echo "bench: building the host preset's benchmark tools and no-heap tests"
 cmake --preset host > "$out/configure-host.log"
-cmake --build --preset host -j "$jobs" --target moccd-bench moccd-bench-frames moccd-render \
+cmake --build --preset host -j "$jobs" --target moccd-bench moccd-bench-frames moccd-render moccd-eval \
   moccd_test_tracker moccd_test_moccd moccd_test_file_hal > "$out/build-host.log"
 bin=build/host/src/tools
 
@@ -98,6 +104,43 @@ for filters in 1 2 3; do
 done
 callgrind_annotate --inclusive=no "$out/callgrind.3.out" > "$out/callgrind.3.annotate.txt" 2> /dev/null
 echo "callgrind_frames=$callgrind_frames" >> "$meta"
+
+# Float against double (issue 10): the same tools built with MOCCD_PIXEL_FLOAT (the MOCCD's
+# per-pixel arithmetic in float) next to the host build's double. Speed: the frame loop of both,
+# alternated, CPU time and callgrind instructions; accuracy: the reported phi frame by frame on the
+# benchmark sequence and the evaluation of the standard suite by both builds.
+echo "bench: float against double (a second build with MOCCD_PIXEL_FLOAT)"
+float_build=build/bench-float
+precision=$out/precision
+rm -rf "$precision"
+mkdir -p "$precision"
+cmake -S . -B "$float_build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMOCCD_WERROR=ON \
+  -DMOCCD_BUILD_TESTS=OFF -DMOCCD_PIXEL_FLOAT=ON > "$out/configure-float.log"
+cmake --build "$float_build" -j "$jobs" --target moccd-bench-frames moccd-eval > "$out/build-float.log"
+declare -A precision_dir=([double]=build/host [float]=$float_build)
+for round in 1 2 3; do
+  for kind in double float; do
+    "${precision_dir[$kind]}/src/tools/moccd-bench-frames/moccd-bench-frames" --sequence "$frames" \
+      --frames 300 --filters 3 --csv "$precision/$kind.$round.csv" > "$precision/$kind.$round.txt"
+  done
+done
+valgrind --tool=callgrind --toggle-collect='moccd::Tracker::step*' \
+  --callgrind-out-file="$precision/callgrind.float.3.out" \
+  "$float_build/src/tools/moccd-bench-frames/moccd-bench-frames" --sequence "$frames" \
+  --frames "$callgrind_frames" --filters 3 > "$precision/callgrind.float.3.txt" 2> "$precision/callgrind.float.3.log"
+suite_dirs=()
+for dir in "$suite"/*/; do
+  [ -f "$dir/COMPLETE" ] && suite_dirs+=("${dir%/}")
+done
+echo "suite=$suite" > "$precision/suite.txt"
+echo "suite_sequences=${#suite_dirs[@]}" >> "$precision/suite.txt"
+if [ "${#suite_dirs[@]}" -gt 0 ]; then
+  echo "bench: evaluating ${#suite_dirs[@]} sequences of $suite with both builds"
+  for kind in double float; do
+    "${precision_dir[$kind]}/src/tools/moccd-eval/moccd-eval" --threads "$jobs" \
+      --json "$precision/eval.$kind.json" "${suite_dirs[@]}" > "$precision/eval.$kind.txt" 2>&1
+  done
+fi
 
 # The board's build: the same frame loop, cross-compiled, run under qemu-aarch64 with a small
 # instruction-counting plugin (scripts/qemu-insn-count.c; qemu has no callgrind). The count is of
