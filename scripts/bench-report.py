@@ -599,9 +599,26 @@ def main():
           "within what these runs can show: here float takes "
           f"{100 * (fm / dm - 1):+.1f} % of CPU time"
           + (f" and {100 * (prec['ir_float'] / ir_d - 1):+.1f} % of instructions" if ir_d and prec["ir_float"] else "")
-          + ". The pixel loops are scalar (no -march, no fast-math: the compiler neither vectorises the sums "
-          "nor reorders them), where float and double arithmetic cost the same, so float saves only memory "
-          "traffic and the conversions of the float profile.")
+          + ". The pixel loops are scalar in both builds (no -march, no fast-math, so the compiler "
+          "neither vectorises the sums over the pixels nor reorders them), where a float operation costs "
+          "what a double one does; float saves some conversions of the float profile and adds others (the "
+          "table lookups and the side statistics stay double).")
+        if "double" in ev and "float" in ev:
+            de, fe = ev["double"], ev["float"]
+            same = (de["recognition_rate"] == fe["recognition_rate"] and de["lost_frames"] == fe["lost_frames"])
+            w("")
+            w(f"Accuracy on the standard suite: recognition {100 * de['recognition_rate']:.1f} % (double) against "
+              f"{100 * fe['recognition_rate']:.1f} % (float), lost frames {de['lost_frames']} against "
+              f"{fe['lost_frames']}: " + ("the same." if same else
+              "not the same. The two builds differ only in the rounding of the pixel arithmetic, so this is the spread that rounding "
+              "alone gives the suite's figures, not an accuracy of float or of double: it bounds what any "
+              "comparison of the two can show on this suite."))
+        faster = fm < min(dcpu)
+        w("")
+        w("Decision: " + ("float is faster than every run of double here; check the accuracy above before "
+                          "switching the default." if faster else
+                          "double stays: float is not faster (its median is not below the fastest run of "
+                          "double), so nothing pays for its rounding."))
     else:
         w("Not measured: the float build did not run (see scripts/bench.sh).")
     w("")
