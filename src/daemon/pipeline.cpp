@@ -221,6 +221,9 @@ void Pipeline::track(const hal::FrameSet& set, std::uint64_t acquired_ns, PoseIt
 
 void Pipeline::tracking_loop() {
   PoseItem item;
+  // A lockstep replay promises every frame's result: it waits for the output thread instead of
+  // dropping a result when the pose ring is full (a loaded machine lost 15 of 2,000 that way).
+  const bool lockstep = config_.hal == HalKind::kFile && config_.pacing == Pacing::kLockstep;
   for (;;) {
     tracking_turn_ns_.store(monotonic_ns(), std::memory_order_relaxed);
     FrameItem frame;
@@ -236,7 +239,10 @@ void Pipeline::tracking_loop() {
     while (!returns_.push(frame.set)) space_signal_.wait(1);
     frames_tracked_.fetch_add(1, std::memory_order_release);
     space_signal_.notify();
-    if (poses_.push(item)) {
+    if (lockstep) {
+      while (!poses_.push(item)) poses_signal_.wait(1);
+      poses_signal_.notify();
+    } else if (poses_.push(item)) {
       poses_signal_.notify();
     } else {
       pose_ring_drops_.fetch_add(1, std::memory_order_relaxed);

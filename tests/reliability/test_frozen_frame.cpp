@@ -41,3 +41,21 @@ TEST(FrozenFrame, MaxValueAndSizeCount) {
   CHECK_FALSE(d.repeated(0, ImageView{a.data(), 64, 48, 64, 1023}));
   CHECK_FALSE(d.repeated(0, ImageView{a.data(), 48, 64, 48, 1023}));
 }
+
+// Every sample position counts, whichever lane and word it falls in, and so does its order.
+TEST(FrozenFrame, EverySampleAndItsPlaceCount) {
+  std::vector<std::uint16_t> c(67 * 5, 7);  // a width that is not a multiple of four
+  const ImageView image{c.data(), 67, 5, 67, 255};
+  const std::uint64_t base = moccd::hal::image_hash(image);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    c[i] = 8;
+    CHECK_TEXT(moccd::hal::image_hash(image) != base, "one changed sample changes the hash");
+    c[i] = 7;
+  }
+  c[0] = 1;
+  c[1] = 2;
+  const std::uint64_t ordered = moccd::hal::image_hash(image);
+  c[0] = 2;
+  c[1] = 1;
+  CHECK_TRUE(moccd::hal::image_hash(image) != ordered);
+}

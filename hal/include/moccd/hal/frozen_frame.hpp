@@ -25,8 +25,8 @@ class FrozenFrameDetector {
   std::uint64_t hash_[capacity::kMaxCameras] = {};
 };
 
-// FNV-1a over the samples of the view (row by row, so a stride beyond the width is ignored) and
-// its size and max_value.
+// FNV-1a over the samples of the view, four to a word in four lanes (row by row, so a stride
+// beyond the width is ignored), then the lanes, its size and max_value.
 std::uint64_t image_hash(const ImageView& image);
 
 }  // namespace hal
