@@ -145,11 +145,12 @@ class Moccd {
   int half_window_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   float profile_[capacity::kMaxCameras][capacity::kMaxSamplePoints]
                 [capacity::kMaxPixelsPerNormal];
-  // Of the camera being evaluated, per sample point and pixel m = 0..h along the normal: the fuzzy
-  // assignment a = Phi(m / sigma) and its density, shared by local_statistics and accumulate.
+  // Of the camera being evaluated, per sample point and pixel j = -h..h along the normal (at
+  // kMaxHalfWindow + j): the fuzzy assignment a = Phi(j / sigma) and its density, shared by
+  // local_statistics and accumulate.
   static constexpr int kMaxHalfWindow = (capacity::kMaxPixelsPerNormal - 1) / 2;
-  PixelReal assignment_[capacity::kMaxSamplePoints][kMaxHalfWindow + 1];
-  PixelReal density_[capacity::kMaxSamplePoints][kMaxHalfWindow + 1];
+  PixelReal assignment_[capacity::kMaxSamplePoints][capacity::kMaxPixelsPerNormal];
+  PixelReal density_[capacity::kMaxSamplePoints][capacity::kMaxPixelsPerNormal];
   Moments moments_[2][capacity::kMaxSamplePoints];
   SideStats stats_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   NormalSums normal_sums_[capacity::kMaxCameras][capacity::kMaxSamplePoints];

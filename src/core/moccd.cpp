@@ -59,11 +59,10 @@ inline bool inside_for_bilinear(const ImageView& image, Real x, Real y) {
   return x >= 0 && y >= 0 && x < image.width - 1 && y < image.height - 1;
 }
 
-// Hanek's confident-side weight: zero unless the fuzzy assignment exceeds gamma1;
-// inv_range = 1 / (1 - gamma1).
-Real side_weight(Real assignment, Real gamma1, Real inv_range) {
+// Hanek's confident-side weight: zero unless the fuzzy assignment exceeds gamma1.
+Real side_weight(Real assignment, Real gamma1) {
   if (assignment <= gamma1) return 0;
-  const Real x = (assignment - gamma1) * inv_range;
+  const Real x = (assignment - gamma1) / (1 - gamma1);
   const Real x2 = x * x;
   return x2 * x2 * x2;
 }
@@ -207,10 +206,9 @@ void Moccd::local_statistics(int camera) {
   const Real cut = std::exp(-params_.gamma2);
   const GaussianTable& table = gaussian_table();
   const Real gamma1 = params_.gamma1;
-  const Real inv_range = 1 / (1 - gamma1);
-  // The table's assignment is 1/2 at d = 0 and grows with d, so a >= 1/2 for d >= 0 and
-  // 1 - a <= 1/2 on the other side: with gamma1 >= 1/2 (the default) a pixel weighs on the side
-  // it lies on only, and no pixel at d = 0 weighs at all.
+  // The table's assignment is below 1/2 for d < 0, exactly 1/2 at d = 0 and above 1/2 for d > 0:
+  // with gamma1 >= 1/2 (the default) a pixel weighs on the side it lies on only, and the pixel at
+  // d = 0 on neither.
   const bool two_sided = gamma1 < 0.5;
   for (int k = 0; k < n; ++k) {
     moments_[0][k] = Moments{0, 0, 0};
@@ -221,48 +219,45 @@ void Moccd::local_statistics(int camera) {
     const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
     const Real inv_sigma = 1.0 / sigma;
     const Real inv_sigma_hat = 1.0 / sigma_hat;
-    // The assignment is odd about the curve and the weights even: the pixel at -m has the
-    // assignment 1 - a(m), the density and distance weight of +m. So the table is looked up for
-    // m = 0..h only, and accumulate() reuses a and its density. `own` is a pixel's weight for the
-    // side it lies on (out for j > 0, in for j < 0), `other` for the other side.
-    PixelReal* assignment = assignment_[k];
-    PixelReal* density = density_[k];
-    PixelReal own[kMaxHalfWindow + 1];
-    PixelReal other[kMaxHalfWindow + 1];
-    for (int m = 0; m <= h; ++m) {
-      const Real d = m * params_.pixel_step;
+    // a and its density are kept for accumulate(). `w_out` and `w_in` are a pixel's weights for
+    // the two sides.
+    PixelReal* assignment = assignment_[k] + kMaxHalfWindow;
+    PixelReal* density = density_[k] + kMaxHalfWindow;
+    PixelReal w_out_of[capacity::kMaxPixelsPerNormal];
+    PixelReal w_in_of[capacity::kMaxPixelsPerNormal];
+    PixelReal* w_out = w_out_of + kMaxHalfWindow;
+    PixelReal* w_in = w_in_of + kMaxHalfWindow;
+    for (int j = -h; j <= h; ++j) {
+      const Real d = j * params_.pixel_step;
       Real a, a_density;
       table.lookup(d * inv_sigma, &a, &a_density);
-      assignment[m] = static_cast<PixelReal>(a);
-      density[m] = static_cast<PixelReal>(a_density);
+      assignment[j] = static_cast<PixelReal>(a);
+      density[j] = static_cast<PixelReal>(a_density);
       const Real distance_weight = table.bell(d * inv_sigma_hat) - cut;
       if (distance_weight <= 0) {
-        own[m] = other[m] = 0;
+        w_out[j] = w_in[j] = 0;
         continue;
       }
-      own[m] = static_cast<PixelReal>(side_weight(a, gamma1, inv_range) * distance_weight);
-      if (two_sided) {
-        other[m] = static_cast<PixelReal>(side_weight(1 - a, gamma1, inv_range) * distance_weight);
-      }
+      if (two_sided || j > 0) w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1) * distance_weight);
+      if (two_sided || j < 0) w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1) * distance_weight);
     }
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
     PixelReal out_w = 0, out_wi = 0, out_wii = 0, in_w = 0, in_wi = 0, in_wii = 0;
     if (!two_sided) {
       for (int j = -h; j < 0; ++j) {
         const PixelReal v = centre[j];
-        if (v >= 0) add_moments(own[-j], v, in_w, in_wi, in_wii);
+        if (v >= 0) add_moments(w_in[j], v, in_w, in_wi, in_wii);
       }
       for (int j = 1; j <= h; ++j) {
         const PixelReal v = centre[j];
-        if (v >= 0) add_moments(own[j], v, out_w, out_wi, out_wii);
+        if (v >= 0) add_moments(w_out[j], v, out_w, out_wi, out_wii);
       }
     } else {
       for (int j = -h; j <= h; ++j) {
         const PixelReal v = centre[j];
         if (v < 0) continue;
-        const int m = j < 0 ? -j : j;
-        add_moments(j < 0 ? other[m] : own[m], v, out_w, out_wi, out_wii);
-        add_moments(j < 0 ? own[m] : other[m], v, in_w, in_wi, in_wii);
+        add_moments(w_out[j], v, out_w, out_wi, out_wii);
+        add_moments(w_in[j], v, in_w, in_wi, in_wii);
       }
     }
     moments_[0][k] = Moments{out_w, out_wi, out_wii};
@@ -317,8 +312,8 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
     const PixelReal var_out = static_cast<PixelReal>(st.var_out);
     const PixelReal var_in = static_cast<PixelReal>(st.var_in);
     const PixelReal contrast = static_cast<PixelReal>(st.mean_out - st.mean_in);
-    const PixelReal* assignment = assignment_[k];
-    const PixelReal* density = density_[k];
+    const PixelReal* assignment = assignment_[k] + kMaxHalfWindow;
+    const PixelReal* density = density_[k] + kMaxHalfWindow;
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
     PixelReal information = 0, pull = 0, cost = 0;
     int pixels = 0;
@@ -333,19 +328,14 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
       if (with_cost) cost += residual * residual * inv_var + std::log(var);
       ++pixels;
     };
-    // local_statistics() looked up a and its density for j = 0..h; the pixel -m has 1 - a(m).
     // Where the density is 0 (|d| >= GaussianTable::kRange sigma) a pixel adds exactly 0 to both
-    // sums; unless the cost is wanted, such pixels are only counted.
-    int live = h;
+    // sums; unless the cost is wanted, such pixels at the ends of the window are only counted.
+    int first = -h, last = h;
     if (!with_cost) {
-      while (live >= 0 && density[live] == 0) --live;
-      for (int j = live + 1; j <= h; ++j) pixels += (centre[-j] >= 0 ? 1 : 0) + (centre[j] >= 0 ? 1 : 0);
+      while (first <= 0 && density[first] == 0) pixels += centre[first++] >= 0 ? 1 : 0;
+      while (last >= 0 && density[last] == 0) pixels += centre[last--] >= 0 ? 1 : 0;
     }
-    for (int j = -live; j < 0; ++j) {
-      const PixelReal v = centre[j];
-      if (v >= 0) add(v, 1 - assignment[-j], density[-j]);
-    }
-    for (int j = 0; j <= live; ++j) {
+    for (int j = first; j <= last; ++j) {
       const PixelReal v = centre[j];
       if (v >= 0) add(v, assignment[j], density[j]);
     }
