@@ -108,7 +108,8 @@ struct MoccdParams {
   Real max_radius = 0.09;
 
   // Anatomical range of the wrist (radians): the angle between the forearm and hand axes is
-  // clamped to it after each step, by turning the hand towards the forearm. Normal active ranges
+  // clamped to it at the start of a fit and after each step, by turning the hand towards the
+  // forearm. Normal active ranges
   // are about 80 degrees of flexion, 70 of extension and 20 to 30 of radial and ulnar deviation;
   // 85 degrees leaves room for the model's hand axis (wrist to fingertip), which a curled hand
   // bends further than its metacarpals. Without it a fit can fold the hand back along the forearm
