@@ -33,6 +33,7 @@ Status Pipeline::init(const DaemonConfig& config, hal::CaptureSource& source, bo
   config_ = config;
   source_ = &source;
   live_timestamps_ = live_timestamps;
+  lockstep_ = config.hal == HalKind::kFile && config.pacing == Pacing::kLockstep;
   session_ = session;
   stall_ns_ = static_cast<std::uint64_t>(config.stall_timeout_ms) * 1000000ull;
   if (!frames_signal_.valid() || !space_signal_.valid() || !poses_signal_.valid() || !finished_.valid()) {
@@ -103,12 +104,11 @@ void Pipeline::release_returned() {
 void Pipeline::capture_loop() {
   bool was_present[capacity::kMaxCameras] = {};
   bool first = true;
-  const bool lockstep = config_.hal == HalKind::kFile && config_.pacing == Pacing::kLockstep;
   while (!stop_.load(std::memory_order_acquire)) {
     release_returned();
     // Lockstep: the next set is read only when the tracker has finished the previous one, so that
     // the latency measured from acquisition is the pipeline's and not a wait in the ring.
-    if (lockstep && frames_captured_.load(std::memory_order_acquire) !=
+    if (lockstep_ && frames_captured_.load(std::memory_order_acquire) !=
                         frames_tracked_.load(std::memory_order_acquire)) {
       // The source is not asked while the tracker works, so its silence says nothing about the
       // cameras: a slow tracker is a tracking stall, not a camera lost.
@@ -221,9 +221,6 @@ void Pipeline::track(const hal::FrameSet& set, std::uint64_t acquired_ns, PoseIt
 
 void Pipeline::tracking_loop() {
   PoseItem item;
-  // A lockstep replay promises every frame's result: it waits for the output thread instead of
-  // dropping a result when the pose ring is full (a loaded machine lost 15 of 2,000 that way).
-  const bool lockstep = config_.hal == HalKind::kFile && config_.pacing == Pacing::kLockstep;
   for (;;) {
     tracking_turn_ns_.store(monotonic_ns(), std::memory_order_relaxed);
     FrameItem frame;
@@ -239,7 +236,9 @@ void Pipeline::tracking_loop() {
     while (!returns_.push(frame.set)) space_signal_.wait(1);
     frames_tracked_.fetch_add(1, std::memory_order_release);
     space_signal_.notify();
-    if (lockstep) {
+    // A lockstep replay promises every frame's result: it waits for the output thread instead of
+    // dropping a result when the pose ring is full (a loaded machine lost 15 of 2,000 that way).
+    if (lockstep_) {
       while (!poses_.push(item)) poses_signal_.wait(1);
       poses_signal_.notify();
     } else if (poses_.push(item)) {

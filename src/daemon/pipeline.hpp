@@ -116,6 +116,7 @@ class Pipeline {
   DaemonConfig config_;
   hal::CaptureSource* source_ = nullptr;
   bool live_timestamps_ = false;
+  bool lockstep_ = false;  // file HAL paced in lockstep: capture and tracking wait, never drop
   Tracker tracker_;
   hal::FrozenFrameDetector frozen_;  // tracking thread only
   PoseSender sender_;
