@@ -23,6 +23,7 @@
 #include "daemon/systemd_notifier.hpp"
 #include "file/file_capture.hpp"
 #include "heap_counter.hpp"
+#include "pose_receiver.hpp"
 
 #include <CppUTest/TestHarness.h>
 #include <CppUTest/MemoryLeakWarningPlugin.h>
@@ -104,11 +105,9 @@ StreamKey test_key() {
   return key;
 }
 
-// The controller's end: a UDP socket on 127.0.0.1 and the verifier.
+// The controller's end: the test's receiver (tests/support/pose_receiver.hpp) and what it saw.
 struct Controller {
-  int fd = -1;
-  int port = 0;
-  StreamVerifier verifier{test_key()};
+  moccd::test::PoseReceiver receiver{test_key()};
   std::uint64_t accepted = 0, in_order = 0, shutdowns = 0;
   std::uint64_t next_frame = 0, frames_in_order = 0;
   std::uint64_t camera_lost = 0, stalled = 0;
@@ -119,28 +118,11 @@ struct Controller {
   bool stall_seen = false;
   std::uint64_t stall_after_frame = 0, stall_gap_ns = 0;
 
-  Controller() {
-    fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    CHECK(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
-    socklen_t len = sizeof addr;
-    getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-    port = ntohs(addr.sin_port);
-    const int big = 1 << 20;
-    setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &big, sizeof big);
-  }
-  ~Controller() { close(fd); }
+  Controller() { CHECK(receiver.port() != 0); }
 
   // Reads whatever has arrived; allocates nothing.
   void drain() {
-    std::uint8_t buf[1024];
-    PoseDatagram pose;
-    for (;;) {
-      const ssize_t n = recv(fd, buf, sizeof buf, MSG_DONTWAIT | MSG_TRUNC);
-      if (n < 0) return;
-      if (verifier.verify(buf, static_cast<std::size_t>(n), pose) != StreamReject::kNone) continue;
+    receiver.drain([this](const PoseDatagram& pose) {
       ++accepted;
       if (pose.sequence == accepted) ++in_order;
       if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kShutdown)) ++shutdowns;
@@ -166,7 +148,7 @@ struct Controller {
         ++frames_in_order;
         ++next_frame;
       }
-    }
+    });
   }
 };
 
@@ -218,7 +200,7 @@ struct Fixture {
     config->hal = HalKind::kFile;
     config->pacing = pacing;
     config->parallel_instances = parallel;
-    std::snprintf(config->destination, sizeof config->destination, "127.0.0.1:%d", controller.port);
+    std::snprintf(config->destination, sizeof config->destination, "127.0.0.1:%d", controller.receiver.port());
     hal::FileCaptureConfig file;
     file.sequence_dir = dir;
     file.playback = pacing == Pacing::kRecordedRate ? hal::PlaybackMode::kRecordedRate
@@ -347,7 +329,7 @@ TEST(DaemonPipeline, EveryFrameInOrderAndNoHeapInTheSteadyState) {
   UNSIGNED_LONGLONGS_EQUAL(fx.controller.accepted, fx.controller.in_order);
   UNSIGNED_LONGLONGS_EQUAL(kFrames, fx.controller.frames_in_order);
   UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
-  UNSIGNED_LONGLONGS_EQUAL(0, fx.controller.verifier.rejected());
+  UNSIGNED_LONGLONGS_EQUAL(0, fx.controller.receiver.verifier().rejected());
   CHECK(s.latency.median_ms > 0);
   CHECK(s.latency.median_ms <= s.latency.p99_ms);
   CHECK(s.latency.p99_ms <= s.latency.max_ms);

@@ -4,10 +4,7 @@
 // the authenticated stream on 127.0.0.1 as the controller would. A repeated image must be taken
 // for a missing camera: never a tracking state on stale images, lost with no valid pose when every
 // camera is frozen, tracking again once the images move.
-#include <arpa/inet.h>
-#include <sys/socket.h>
 #include <time.h>
-#include <unistd.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -16,6 +13,7 @@
 
 #include "daemon/pipeline.hpp"
 #include "file/file_capture.hpp"
+#include "pose_receiver.hpp"
 #include "replay_fixture.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -47,46 +45,30 @@ struct FrameSeen {
   std::uint8_t camera_mask = 0;
 };
 
-// The controller's end: a UDP socket on 127.0.0.1 and the verifier; records each frame's result.
+// The controller's end: the test's receiver (tests/support/pose_receiver.hpp); records each
+// frame's result.
 struct Controller {
-  int fd = -1;
-  int port = 0;
-  StreamVerifier verifier{test_key()};
+  PoseReceiver receiver{test_key()};
   FrameSeen frames[kReplayFrames];
   std::uint64_t accepted = 0, shutdowns = 0, other_frames = 0;
 
-  Controller() {
-    fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    CHECK(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
-    socklen_t len = sizeof addr;
-    getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-    port = ntohs(addr.sin_port);
-  }
-  ~Controller() { close(fd); }
+  Controller() { CHECK(receiver.port() != 0); }
 
   void drain() {
-    std::uint8_t buf[1024];
-    PoseDatagram pose;
-    for (;;) {
-      const ssize_t n = recv(fd, buf, sizeof buf, MSG_DONTWAIT | MSG_TRUNC);
-      if (n < 0) return;
-      if (verifier.verify(buf, static_cast<std::size_t>(n), pose) != StreamReject::kNone) continue;
+    receiver.drain([this](const PoseDatagram& pose) {
       ++accepted;
       if (pose.alert == static_cast<std::uint8_t>(StreamAlert::kShutdown)) ++shutdowns;
-      if (pose.alert != static_cast<std::uint8_t>(StreamAlert::kNone)) continue;
+      if (pose.alert != static_cast<std::uint8_t>(StreamAlert::kNone)) return;
       if (pose.frame_index >= static_cast<std::uint64_t>(kReplayFrames)) {
         ++other_frames;
-        continue;
+        return;
       }
       FrameSeen& f = frames[pose.frame_index];
       ++f.count;
       f.state = pose.state;
       f.pose_valid = pose.pose_valid;
       f.camera_mask = pose.camera_mask;
-    }
+    });
   }
 };
 
@@ -107,7 +89,7 @@ void run_frozen(int camera, FrozenRun& run) {
   config->pacing = Pacing::kLockstep;
   config->tracker = replay_config();
   config->stall_timeout_ms = 60000;  // about freezes, not stalls: no alert however slow the machine
-  std::snprintf(config->destination, sizeof config->destination, "127.0.0.1:%d", run.controller.port);
+  std::snprintf(config->destination, sizeof config->destination, "127.0.0.1:%d", run.controller.receiver.port());
   hal::FileCaptureConfig file;
   file.sequence_dir = replay_dir();
   hal::FaultEvent freeze;
@@ -142,7 +124,7 @@ void check_common(const FrozenRun& run) {
   UNSIGNED_LONGLONGS_EQUAL(run.snapshot.sequence, c.accepted);
   UNSIGNED_LONGLONGS_EQUAL(1, c.shutdowns);
   UNSIGNED_LONGLONGS_EQUAL(0, c.other_frames);
-  UNSIGNED_LONGLONGS_EQUAL(0, c.verifier.rejected());
+  UNSIGNED_LONGLONGS_EQUAL(0, c.receiver.verifier().rejected());
   for (int f = 0; f < kReplayFrames; ++f) {
     LONGS_EQUAL_TEXT(1, c.frames[f].count, ("datagrams of frame " + std::to_string(f)).c_str());
     if (c.frames[f].state == static_cast<std::uint8_t>(TrackState::kLost)) CHECK_FALSE(c.frames[f].pose_valid);
