@@ -10,6 +10,12 @@ cleanup() {
   [ -n "${work:-}" ] && rm -rf "$work"
 }
 
+# Every test's start: its work folder, removed (and every process in pids ended) at exit.
+begin_test() {
+  work=$(mktemp -d)
+  trap cleanup EXIT
+}
+
 # A 32-byte key as 64 hex digits, private to this user.
 make_key() {
   (umask 077 && od -An -tx1 -N32 /dev/urandom | tr -d ' \n' > "$1")

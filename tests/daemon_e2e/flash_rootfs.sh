@@ -9,8 +9,7 @@ shift
 qemu=("$@")
 source "$(dirname "$0")/common.sh"
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
-work=$(mktemp -d)
-trap cleanup EXIT
+begin_test
 root="$work/rootfs"
 
 echo "--- 1. flash into $root"

@@ -7,8 +7,7 @@ set -euo pipefail
 trackd="$1"
 recv="$2"
 source "$(dirname "$0")/common.sh"
-work=$(mktemp -d)
-trap cleanup EXIT
+begin_test
 
 frames=72
 make_key "$work/key"

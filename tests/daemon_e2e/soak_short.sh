@@ -6,8 +6,7 @@ set -euo pipefail
 trackd="$1"
 recv="$2"
 source "$(dirname "$0")/common.sh"
-work=$(mktemp -d)
-trap cleanup EXIT
+begin_test
 make_sequence "$work/seq" 40
 bash "$(dirname "$0")/../../scripts/soak.sh" --frames 2000 --sequence "$work/seq" \
   --trackd "$trackd" --recv "$recv" --no-doc
