@@ -287,7 +287,7 @@ void FileCapture::fill_camera(FrameSet* set, int frame, std::uint64_t running_fr
     ++dropped_since_[camera];
     return;
   }
-  std::snprintf(path_, sizeof path_, "%s/cam%d/%06d.pgm", dir_, camera, source_frame);
+  frame_image_path(dir_, camera, source_frame, path_, sizeof path_);
   ImageBuffer buffer = pool_.buffer(set, camera);
   if (!ok(read_pgm(path_, buffer, error_))) {
     ++stats_.errors;

@@ -202,6 +202,11 @@ std::string sequence_file(const std::string& dir, const char* file_name) {
   return strip_slash(dir) + "/" + file_name;
 }
 
+bool frame_image_path(const char* dir, int camera, int frame, char* out, std::size_t size) {
+  const int n = std::snprintf(out, size, "%s/cam%d/%06d.pgm", dir, camera, frame);
+  return n >= 0 && static_cast<std::size_t>(n) < size;
+}
+
 Status load_sequence(const std::string& dir, SequenceInfo& info, Rig& rig, std::string& error) {
   info = SequenceInfo{};
   info.dir = strip_slash(dir);

@@ -42,7 +42,7 @@ Status make_contact_sheet(const std::string& dir, const std::string& png_path, i
     }
     for (int c = 0; c < rig.camera_count; ++c) {
       char name[64];
-      std::snprintf(name, sizeof name, "/cam%d/%06d.pgm", c, frame);
+      frame_image_path("", c, frame, name, sizeof name);
       const cv::Mat raw = cv::imread(info.dir + name, cv::IMREAD_UNCHANGED);
       if (raw.empty()) {
         error = info.dir + name + ": cannot read the image";

@@ -264,7 +264,7 @@ Status render_sequence(const SequenceSpec& spec, const std::string& dir_in, cons
              hash_key(spec.seed, static_cast<std::uint64_t>(frame), static_cast<std::uint64_t>(c), 0x5E50),
              samples);
       char name[64];
-      std::snprintf(name, sizeof name, "/cam%d/%06d.pgm", c, frame);
+      frame_image_path("", c, frame, name, sizeof name);
       std::string message;
       bool written = write_pgm(dir + name, w, h, spec.max_value, samples, message);
       if (written && spec.labels) written = write_pgm8(dir + "/labels" + name, w, h, labels, message);

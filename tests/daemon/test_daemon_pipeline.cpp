@@ -22,6 +22,7 @@
 #include "daemon/service_loop.hpp"
 #include "daemon/systemd_notifier.hpp"
 #include "file/file_capture.hpp"
+#include "moccd/io/sequence.hpp"
 #include "heap_counter.hpp"
 #include "pose_receiver.hpp"
 
@@ -74,9 +75,9 @@ std::string make_sequence(const char* name, int frames) {
           image.push_back(static_cast<char>(level));
         }
       }
-      char file[32];
-      std::snprintf(file, sizeof file, "/%06d.pgm", f);
-      FILE* out = std::fopen((cam + file).c_str(), "wb");
+      char path[512];
+      frame_image_path(dir.c_str(), c, f, path, sizeof path);
+      FILE* out = std::fopen(path, "wb");
       std::fwrite(image.data(), 1, image.size(), out);
       std::fclose(out);
     }
@@ -88,9 +89,9 @@ void remove_sequence(const std::string& dir, int frames) {
   for (int c = 0; c < 3; ++c) {
     const std::string cam = dir + "/cam" + std::to_string(c);
     for (int f = 0; f < frames; ++f) {
-      char file[32];
-      std::snprintf(file, sizeof file, "/%06d.pgm", f);
-      std::remove((cam + file).c_str());
+      char path[512];
+      frame_image_path(dir.c_str(), c, f, path, sizeof path);
+      std::remove(path);
     }
     rmdir(cam.c_str());
   }

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "moccd/io/sequence.hpp"
+
 namespace moccd {
 namespace test {
 
@@ -89,7 +91,7 @@ void write_small_sequence(const std::string& dir, const SmallSequence& s) {
   for (int c = 0; c < s.cameras; ++c) {
     for (int f = 0; f < s.frames; ++f) {
       char name[64];
-      std::snprintf(name, sizeof name, "/cam%d/%06d.pgm", c, f);
+      frame_image_path("", c, f, name, sizeof name);
       write_test_pgm(dir + name, f, c, s.width, s.height, s.maxval);
     }
   }

@@ -184,3 +184,16 @@ TEST(SequenceIo, MissingGroundTruth) {
   LONGS_EQUAL(static_cast<int>(Status::kMissing), static_cast<int>(moccd::load_ground_truth(dir.path(), rows, error)));
   CHECK_TRUE(error.find("groundtruth.csv") != std::string::npos);
 }
+
+// The image names of dataset-format.md: cam<c>/<frame in six digits>.pgm below the folder.
+TEST(SequenceIo, FrameImagePaths) {
+  char path[32];
+  CHECK_TRUE(moccd::frame_image_path("seq", 2, 17, path, sizeof path));
+  STRCMP_EQUAL("seq/cam2/000017.pgm", path);
+  CHECK_TRUE(moccd::frame_image_path("", 0, 1234567, path, sizeof path));
+  STRCMP_EQUAL("/cam0/1234567.pgm", path);
+  // 24 characters and the terminator: 24 bytes are one too few.
+  CHECK_FALSE(moccd::frame_image_path("sequence", 1, 5, path, 24));
+  CHECK_TRUE(moccd::frame_image_path("sequence", 1, 5, path, 25));
+  STRCMP_EQUAL("sequence/cam1/000005.pgm", path);
+}

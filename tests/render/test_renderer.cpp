@@ -171,7 +171,7 @@ int check_truth_on_limb(const std::string& dir, const Vec3& offset, int* checked
   for (const GroundTruthRow& row : l.truth) {
     for (int c = 0; c < l.rig.camera_count; ++c) {
       char name[64];
-      std::snprintf(name, sizeof name, "/labels/cam%d/%06d.pgm", c, row.frame);
+      moccd::frame_image_path("/labels", c, row.frame, name, sizeof name);
       const cv::Mat labels = cv::imread(dir + name, cv::IMREAD_UNCHANGED);
       CHECK_TEXT(!labels.empty(), name);
       const Vec3 points[3] = {row.points.p1 + offset, row.points.p2 + offset, row.points.p3 + offset};

@@ -2,6 +2,7 @@
 // recorded or rendered sequence. Init-time only: these calls allocate.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -44,5 +45,10 @@ Status save_ground_truth(const std::string& dir, const std::vector<GroundTruthRo
 
 // Paths of the files of a sequence folder (a trailing '/' of dir is dropped).
 std::string sequence_file(const std::string& dir, const char* file_name);
+
+// The image of camera `camera` at frame `frame`: dir + "/cam<camera>/<frame, six digits>.pgm" (dir
+// "" gives the name inside the folder, with its leading '/'). Written into out[size] without
+// allocating, as the file HAL reads a frame; false when it did not fit.
+bool frame_image_path(const char* dir, int camera, int frame, char* out, std::size_t size);
 
 }  // namespace moccd

@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
         storage[c].resize(static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height));
         buffers[c] = ImageBuffer{storage[c].data(), in.width, in.height, in.width, 255};
         char path[4096];
-        std::snprintf(path, sizeof path, "%s/cam%d/%06d.pgm", dir.c_str(), c, row.frame);
+        frame_image_path(dir.c_str(), c, row.frame, path, sizeof path);
         if (!ok(hal::read_pgm(path, buffers[c], message))) {
           std::fprintf(stderr, "moccd-converge: %s\n", message.c_str());
           return 1;
