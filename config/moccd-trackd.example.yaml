@@ -57,6 +57,7 @@ tracker:
   camera_mask: 7               # cameras used: bit c is camera c
   tracking_confirmation: 0.6   # confirmation for state tracking
   degraded_confirmation: 0.4   # below this a frame is bad: state lost, no valid pose
+  max_weak_seconds: 0.5        # weak fits (below tracking_confirmation) stay valid this long after a strong one
   coast_frames: 2              # frames the filters coast on predictions before re-initialising
   reinitialisation: last_good  # last_good | coarse_pose
   nominal_fps: 25              # frame interval assumed when timestamps are missing or out of order

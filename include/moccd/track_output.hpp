@@ -15,7 +15,7 @@ namespace moccd {
 enum class TrackState : std::uint8_t {
   kTracking = 0,  // a confirmed fit in every enabled camera
   kDegraded = 1,  // a usable but weak fit, or a camera missing: the pose is valid, with less margin
-  kLost = 2,      // no confirmed fit: no valid pose; the tracker is re-initialising
+  kLost = 2,      // no usable fit, or weak fits for longer than allowed: no valid pose
 };
 const char* track_state_name(TrackState state);
 

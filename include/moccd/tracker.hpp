@@ -54,6 +54,15 @@ struct TrackerConfig {
   Real tracking_confirmation = 0.6;
   Real degraded_confirmation = 0.4;
 
+  // A weak fit (confirmation below tracking_confirmation) keeps the pose valid only this long after
+  // the last strong one (seconds of frame time). Weak evidence may carry a track through a short
+  // partial occlusion or blur, but it does not hold the limb where the images say little (in depth
+  // above all): the rendered suites' fits that slid away did so through long runs of weak frames
+  // (docs/moccd.md). Half a second bridges several frames at any rate a head runs (7 at 15 fps).
+  // Past it the state is lost and no pose valid, while the filters go on following the fits, so
+  // the first strong fit resumes the track. 0: every weak fit is lost.
+  Real max_weak_seconds = 0.5;
+
   // While lost the filters coast on their predictions for coast_frames frames, then the bank is
   // re-initialised from `reinitialisation` every frame until a fit is confirmed again.
   int coast_frames = 2;
@@ -119,6 +128,8 @@ class Tracker {
   std::uint64_t last_timestamp_ns_ = 0;
   bool have_timestamp_ = false;
   std::uint32_t bad_frames_ = 0;
+  Real frame_interval_ = 0;  // of this frame, from predict()
+  Real weak_seconds_ = 0;    // frame time since the last strong fit, while the fits are weak
 };
 
 }  // namespace moccd

@@ -48,8 +48,10 @@ Status Tracker::init(const TrackerConfig& config, const Rig& rig, const PersonDi
     return Status::kInvalidArgument;
   }
   if (!(config.degraded_confirmation <= config.tracking_confirmation) || config.coast_frames < 0 ||
-      !(config.nominal_frame_interval > 0)) {
-    error.set("tracker: confirmation thresholds, coast_frames or the frame interval are invalid");
+      !(config.nominal_frame_interval > 0) || !(config.max_weak_seconds >= 0) ||
+      !std::isfinite(config.max_weak_seconds)) {
+    error.set("tracker: confirmation thresholds, coast_frames, max_weak_seconds or the frame "
+              "interval are invalid");
     return Status::kInvalidArgument;
   }
   const Status noise = validate_kinematic_noise(config.noise);
@@ -82,6 +84,7 @@ Status Tracker::init(const TrackerConfig& config, const Rig& rig, const PersonDi
   have_last_good_ = false;
   have_timestamp_ = false;
   bad_frames_ = 0;
+  weak_seconds_ = 0;  // the coarse pose stands in for a strong fit: the first fits may be weak
   reinitialise(initial_pose_);
   return Status::kOk;
 }
@@ -97,6 +100,7 @@ void Tracker::predict(std::uint64_t timestamp_ns) {
     dt = static_cast<Real>(timestamp_ns - last_timestamp_ns_) * 1e-9;
   }
   dt = std::min(dt, config_.noise.max_interval_s);
+  frame_interval_ = dt;
   last_timestamp_ns_ = timestamp_ns;
   have_timestamp_ = true;
   for (int i = 0; i < config_.model_count; ++i) {
@@ -166,8 +170,13 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
   const bool confirmed = usable && reported.confirmation >= config_.tracking_confirmation &&
                          reported.cameras_used == enabled_cameras_;
   const bool acceptable = usable && reported.confirmation >= config_.degraded_confirmation;
+  const bool strong = acceptable && reported.confirmation >= config_.tracking_confirmation;
+  weak_seconds_ = strong ? 0 : weak_seconds_ + frame_interval_;
+  const bool weak_too_long = acceptable && !strong && weak_seconds_ > config_.max_weak_seconds;
 
   if (acceptable) {
+    // A weak fit held too long still moves the filters (it is the best the images say), but
+    // nothing vouches for it, so it is not reported valid.
     for (int i = 0; i < config_.model_count; ++i) {
       if (!ok(filters_[i].update(reported.mean, reported.cov))) {
         filters_[i].reset(reported.mean, initial_cov_);
@@ -177,8 +186,10 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
     bad_frames_ = 0;
     last_good_ = reported.mean;
     have_last_good_ = true;
-    out.state = confirmed ? TrackState::kTracking : TrackState::kDegraded;
-    out.pose_valid = true;
+    out.state = weak_too_long ? TrackState::kLost
+                : confirmed   ? TrackState::kTracking
+                              : TrackState::kDegraded;
+    out.pose_valid = !weak_too_long;
     fill_pose(reported.mean, reported.cov, out);
   } else {
     // No confirmed fit: lost at once, no valid pose. The filters coast on their predictions for a

@@ -218,7 +218,7 @@ void read_faults(Reader& r, const YAML::Node& list, hal::FaultPlan& plan) {
 void read_tracker(Reader& r, const YAML::Node& node, DaemonConfig& c) {
   r.known_keys(node, "tracker",
                {"filters", "parallel_instances", "camera_mask", "tracking_confirmation",
-                "degraded_confirmation", "coast_frames", "reinitialisation", "nominal_fps",
+                "degraded_confirmation", "max_weak_seconds", "coast_frames", "reinitialisation", "nominal_fps",
                 "prior_sigma", "initial_sigma", "moccd"});
   TrackerConfig& t = c.tracker;
   if (const YAML::Node f = node["filters"]) {
@@ -242,6 +242,8 @@ void read_tracker(Reader& r, const YAML::Node& node, DaemonConfig& c) {
     t.tracking_confirmation = r.real(node["tracking_confirmation"], "tracker.tracking_confirmation", 0, 1);
   if (node["degraded_confirmation"])
     t.degraded_confirmation = r.real(node["degraded_confirmation"], "tracker.degraded_confirmation", 0, 1);
+  if (node["max_weak_seconds"])
+    t.max_weak_seconds = r.real(node["max_weak_seconds"], "tracker.max_weak_seconds", 0, 60);
   if (node["coast_frames"]) t.coast_frames = r.integer(node["coast_frames"], "tracker.coast_frames", 0, 1000);
   if (const YAML::Node n = node["reinitialisation"]) {
     const std::string v = r.text(n, "tracker.reinitialisation");

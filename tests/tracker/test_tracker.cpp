@@ -2,6 +2,7 @@
 // tightening motion with reversals, loss when the images go blank, recovery when they return.
 #include <cfenv>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "heap_counter.hpp"
@@ -109,4 +110,67 @@ TEST(TrackerLoop, RejectsABadConfiguration) {
   TrackerConfig none;
   none.camera_mask = 0;
   CHECK_TRUE(tracker.init(none, seq.rig, seq.person, test_phi(), error) == Status::kInvalidArgument);
+}
+
+namespace {
+// Covers the hand in every camera with a disc of background grey, as an object in front of it
+// would: about half of the contour then has no edge, so the fits are weak.
+void cover_hand(const Rig& rig, const PersonDimensions& person, const Phi& truth, SyntheticViews& views) {
+  const LimbPoints points = limb_points(truth, person);
+  for (int c = 0; c < views.camera_count; ++c) {
+    Vec2 wrist, tip;
+    rig.cameras[c].project(points.p2, &wrist);
+    rig.cameras[c].project(points.p3, &tip);
+    const Vec2 centre = 0.5 * (wrist + tip);
+    const double radius = 0.8 * (tip - wrist).norm();
+    const ImageView& v = views.views[c];
+    for (int y = 0; y < v.height; ++y) {
+      for (int x = 0; x < v.width; ++x) {
+        if ((Vec2(x, y) - centre).norm() < radius) {
+          views.pixels[c][static_cast<std::size_t>(y * v.stride + x)] = static_cast<std::uint16_t>(ViewStyle{}.background);
+        }
+      }
+    }
+  }
+}
+}  // namespace
+
+TEST(TrackerLoop, WeakFitsKeepThePoseValidOnlyForALimitedTime) {
+  // Clean frames; the hand covered (the fits weaken and drift), with three blank frames in the
+  // middle (the fits fail and the bank re-initialises); clean again.
+  const int first_covered = 5, first_blank = 18, first_clean = 23, frames = 28;
+  SilhouetteSequence seq(frames, screw_pose, 100);
+  SyntheticViews blank;
+  ViewStyle flat;
+  flat.limb = flat.background;
+  render_silhouettes(seq.rig, seq.person, seq.truth[0], flat, blank);
+  for (int f = first_covered; f < first_clean; ++f) cover_hand(seq.rig, seq.person, seq.truth[f], seq.frames[f]);
+  TrackerConfig config;
+  // The covered fits confirm 0.42 to 0.46 of the contour: weak (below 0.6), and acceptable with a
+  // margin that no rounding moves.
+  config.degraded_confirmation = 0.2;
+  // Frames at 25 fps: the weak fits of the first 0.5 s (12 frames) are valid, the rest are not.
+  const int valid_weak_frames = static_cast<int>(config.max_weak_seconds * kSequenceFps + 1e-9);
+  LONGS_EQUAL(12, valid_weak_frames);
+  Tracker tracker;
+  Message error;
+  CHECK_TRUE(ok(tracker.init(config, seq.rig, seq.person, coarse_start(seq.truth[0]), error)));
+  for (int f = 0; f < frames; ++f) {
+    const bool blanked = f >= first_blank && f < first_clean - 2;
+    TrackOutput out;
+    CHECK_TRUE(ok(tracker.step(f, frame_stamp(f), blanked ? blank.views : seq.frames[f].views, out)));
+    const double e = point_errors(out.phi, seq.truth[f], seq.person).max();
+    const std::string where = "frame " + std::to_string(f) + " " + track_state_name(out.state) +
+                              " confirmation " + std::to_string(out.confirmation);
+    if (f < first_covered || f >= first_clean + 2) {
+      CHECK_TEXT(out.state == TrackState::kTracking, where.c_str());
+      CHECK_TEXT(e < 0.01, where.c_str());
+    } else if (f < first_covered + valid_weak_frames) {
+      CHECK_TEXT(out.state == TrackState::kDegraded && out.pose_valid, where.c_str());
+    } else if (f < first_clean) {
+      // Long after the last strong fit: never valid, also not the weak fits after the bank
+      // re-initialised on the blank frames.
+      CHECK_TEXT(out.state == TrackState::kLost && !out.pose_valid, where.c_str());
+    }
+  }
 }
