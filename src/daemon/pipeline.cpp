@@ -104,6 +104,7 @@ void Pipeline::release_returned() {
 void Pipeline::capture_loop() {
   bool was_present[capacity::kMaxCameras] = {};
   bool first = true;
+  std::uint64_t errors_seen = source_->stats().errors;
   while (!stop_.load(std::memory_order_acquire)) {
     release_returned();
     // Lockstep: the next set is read only when the tracker has finished the previous one, so that
@@ -121,8 +122,13 @@ void Pipeline::capture_loop() {
     const hal::CaptureStats stats = source_->stats();
     source_dropped_.store(stats.frames_dropped, std::memory_order_relaxed);
     incomplete_sets_.store(stats.incomplete_sets, std::memory_order_relaxed);
+    // A backend's per-camera timeout (a camera silent for its camera_timeout_ms, named in
+    // last_error()) is a kTimeout that counts a source error; an acquire that only waited out its
+    // own timeout counts none. The first is a camera fault like any other.
+    const bool camera_timeout = status == Status::kTimeout && stats.errors != errors_seen;
+    errors_seen = stats.errors;
     if (status == Status::kEndOfStream) break;
-    if (status == Status::kTimeout) continue;
+    if (status == Status::kTimeout && !camera_timeout) continue;
     if (!ok(status) || set == nullptr) {
       capture_errors_.fetch_add(1, std::memory_order_relaxed);
       camera_alert_.store(true, std::memory_order_release);

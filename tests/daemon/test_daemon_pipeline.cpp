@@ -159,15 +159,22 @@ void sleep_ms(int ms) {
 }
 
 // A capture source that passes on the first `frames` sets of another and then goes silent, as a
-// camera whose cable was pulled: acquire() times out until the pipeline stops.
+// camera whose cable was pulled: acquire() times out until the pipeline stops. With
+// camera_timeout, the first of those timeouts is a backend's per-camera timeout, as the V4L2 and
+// libcamera backends report one: it counts a source error and names the camera.
 class SilentAfter : public hal::CaptureSource {
  public:
-  SilentAfter(hal::CaptureSource& inner, int frames) : inner_(inner), left_(frames) {}
+  SilentAfter(hal::CaptureSource& inner, int frames, bool camera_timeout)
+      : inner_(inner), left_(frames), camera_timeout_(camera_timeout) {}
   int camera_count() const override { return inner_.camera_count(); }
   Status start() override { return inner_.start(); }
   Status acquire(const hal::FrameSet** frames, int timeout_ms) override {
     if (left_ == 0) {
       sleep_ms(timeout_ms);
+      if (camera_timeout_ && !timeout_reported_) {
+        timeout_reported_ = true;
+        error_.set("cam1: no frame for %d ms", timeout_ms);
+      }
       return Status::kTimeout;
     }
     const Status status = inner_.acquire(frames, timeout_ms);
@@ -176,12 +183,19 @@ class SilentAfter : public hal::CaptureSource {
   }
   void release(const hal::FrameSet* frames) override { inner_.release(frames); }
   void stop() override { inner_.stop(); }
-  const Message& last_error() const override { return inner_.last_error(); }
-  hal::CaptureStats stats() const override { return inner_.stats(); }
+  const Message& last_error() const override { return timeout_reported_ ? error_ : inner_.last_error(); }
+  hal::CaptureStats stats() const override {
+    hal::CaptureStats stats = inner_.stats();
+    stats.errors += timeout_reported_ ? 1 : 0;
+    return stats;
+  }
 
  private:
   hal::CaptureSource& inner_;
   int left_;
+  bool camera_timeout_;
+  bool timeout_reported_ = false;
+  Message error_;
 };
 
 struct Fixture {
@@ -195,8 +209,10 @@ struct Fixture {
   Controller controller;
   Message error;
 
-  // silent_after >= 0: the source goes silent after that many sets.
-  void init(const char* name, Pacing pacing, bool parallel, int silent_after = -1) {
+  // silent_after >= 0: the source goes silent after that many sets; camera_timeout: and reports
+  // that as a per-camera timeout once.
+  void init(const char* name, Pacing pacing, bool parallel, int silent_after = -1,
+            bool camera_timeout = false) {
     dir = make_sequence(name, kFrames);
     config->hal = HalKind::kFile;
     config->pacing = pacing;
@@ -210,7 +226,7 @@ struct Fixture {
     CHECK_TEXT(ok(source->init_status()), source->last_error().c_str());
     hal::CaptureSource* input = source.get();
     if (silent_after >= 0) {
-      silent.reset(new SilentAfter(*source, silent_after));
+      silent.reset(new SilentAfter(*source, silent_after, camera_timeout));
       input = silent.get();
     }
     CHECK_TEXT(ok(pipeline->init(*config, *input, false, source->rig(), source->sequence().person,
@@ -419,6 +435,36 @@ TEST(DaemonPipeline, ASilentSourceIsReportedAsCameraLostOncePerStallPeriod) {
   UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
   UNSIGNED_LONGLONGS_EQUAL(fx.pipeline->snapshot().sequence, fx.controller.accepted);
   UNSIGNED_LONGLONGS_EQUAL(fx.controller.accepted, fx.controller.in_order);
+}
+
+// A backend's per-camera timeout is a camera fault: the stream says camera lost at once, not only
+// when the stall rule fires (here it cannot: the stall timeout is a minute), and the summary counts
+// it as a capture error. A source that only stays silent, without such a report, raises nothing in
+// the same time: the acquire's own timeout is not a fault.
+TEST(DaemonPipeline, ACameraTimeoutOfTheSourceRaisesCameraLostAtOnce) {
+  constexpr int kDelivered = 5;
+  constexpr int kWindowMs = 600;
+  for (const bool camera_timeout : {true, false}) {
+    Fixture fx;
+    fx.config->stall_timeout_ms = 60000;
+    fx.init(camera_timeout ? "camera_timeout" : "plain_timeout", Pacing::kLockstep, false, kDelivered,
+            camera_timeout);
+    CHECK_TEXT(ok(fx.pipeline->start(fx.error)), fx.error.c_str());
+    while (fx.pipeline->snapshot().poses_published < kDelivered) sleep_ms(1);
+    const std::uint64_t begin = monotonic_ns();
+    while (monotonic_ns() - begin < kWindowMs * 1000000ull) sleep_ms(10);
+    const PipelineSnapshot snapshot = fx.pipeline->snapshot();
+    fx.pipeline->request_stop();
+    fx.pipeline->join();
+    fx.controller.drain();
+    const unsigned long long expected = camera_timeout ? 1 : 0;
+    UNSIGNED_LONGLONGS_EQUAL(expected, snapshot.alerts_sent);
+    UNSIGNED_LONGLONGS_EQUAL(expected, snapshot.capture_errors);
+    UNSIGNED_LONGLONGS_EQUAL(expected, fx.controller.camera_lost);
+    UNSIGNED_LONGLONGS_EQUAL(0, fx.controller.alerts_not_lost);
+    UNSIGNED_LONGLONGS_EQUAL(kDelivered, fx.controller.frames_in_order);
+    UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
+  }
 }
 
 namespace {

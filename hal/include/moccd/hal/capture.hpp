@@ -56,7 +56,9 @@ class CaptureSource {
   virtual Status start() = 0;
 
   // Borrows the next frame set, waiting at most timeout_ms. kEndOfStream ends a replay; kTimeout
-  // means nothing arrived. A set with missing cameras is still delivered (check `present`).
+  // means nothing arrived. A set with missing cameras is still delivered (check `present`). A
+  // camera silent for the backend's own camera timeout is reported once as a kTimeout that counts
+  // in stats().errors, with last_error() naming the camera; a plain wait counts no error.
   virtual Status acquire(const FrameSet** frames, int timeout_ms) = 0;
 
   // Returns a borrowed set to the pool. Every acquired set must be released exactly once.
