@@ -288,7 +288,21 @@ wait_tracked() {  # LOG PID COUNT SECONDS
     sleep 0.1; n=$((n + 1))
   done
 }
-run_trackd() {  # LABEL CONFIG FRAMES [DEVICE CONTROL VALUE: a fault after FRAMES frames]
+alerts() { sed -n 's/.* alerts=\([0-9]*\) .*/\1/p' "$1" | tail -n 1; }
+wait_alerts() {  # LOG PID COUNT SECONDS
+  n=0
+  while :; do
+    a=$(alerts "$1")
+    [ "${a:-0}" -lt "$3" ] || return 0
+    kill -0 "$2" 2> /dev/null || return 1
+    [ $n -lt $(($4 * 10)) ] || return 1
+    sleep 0.1; n=$((n + 1))
+  done
+}
+# run_trackd LABEL CONFIG FRAMES [FAULT]: FRAMES tracked frames, then the fault: either
+# DEVICE CONTROL VALUE (a vivid control; FRAMES more frames must follow) or unbind FILE VALUE (the
+# device removed for good; the daemon must raise an alert), then SIGTERM.
+run_trackd() {
   label=$1; config=$2; frames=$3; shift 3
   /moccd-recv --key /trackd/key --port 47800 --until-shutdown --quiet --idle-ms 30000 \
     --csv /tmp/$label.csv 2> /tmp/$label.recv &
@@ -299,7 +313,16 @@ run_trackd() {  # LABEL CONFIG FRAMES [DEVICE CONTROL VALUE: a fault after FRAME
   /moccd-trackd --config $config 2> /tmp/$label.log &
   pid=$!
   wait_tracked /tmp/$label.log $pid $frames 60 || echo "$label: not $frames frames within 60 s"
-  if [ $# -gt 0 ]; then
+  if [ "${1:-}" = unbind ]; then
+    alerts_before=$(alerts /tmp/$label.log)
+    fault_at=$(tracked /tmp/$label.log)
+    echo "$3" > "$2"
+    t_fault=$(cut -d' ' -f1 /proc/uptime)
+    wait_alerts /tmp/$label.log $pid $((${alerts_before:-0} + 1)) 30 ||
+      echo "$label: no alert within 30 s of the removal"
+    echo "$label fault_at_tracked=$fault_at alert_after_s=$(echo "$t_fault $(cut -d' ' -f1 /proc/uptime)" |
+      awk '{printf "%.1f", $2 - $1}')"
+  elif [ $# -gt 0 ]; then
     /moccd-capture-check control "$@" | sed "s/^/$label fault: /"
     fault_at=$(tracked /tmp/$label.log)
     wait_tracked /tmp/$label.log $pid $((fault_at + frames)) 60 ||
@@ -328,22 +351,29 @@ while [ ! -e /dev/video2 ] && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
 run_trackd trackd-v4l2 /trackd/v4l2.yaml 5 /dev/video1 Disconnect 1
 rmmod vivid
 stage trackd-v4l2
-if [ -f /modules/vimc.ko ]; then
+# No udev here: libcamera takes a node as ready once udev's database says it is initialised.
+load_vimc() {
   insmod /modules/vimc.ko || echo "MOCCD_VM_RESULT libcamera-vimc FAIL insmod vimc"
   n=0
   while [ ! -e /dev/media0 ] && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
-  # No udev here: libcamera takes a node as ready once udev's database says it is initialised.
-  mkdir -p /run/udev/data
+  rm -rf /run/udev/data && mkdir -p /run/udev/data
   for node in /sys/class/video4linux/* /sys/bus/media/devices/*; do
     [ -f "$node/dev" ] && echo "I:1" > "/run/udev/data/c$(cat "$node/dev")"
   done
+}
+vimc_unbind="/sys/bus/platform/drivers/vimc/unbind vimc.0"
+if [ -f /modules/vimc.ko ]; then
+  load_vimc
   export LIBCAMERA_LOG_LEVELS=$(cat /libcamera-log-levels)
   stage vimc-load
-  run_trackd trackd-libcamera /trackd/libcamera.yaml 5
+  # The daemon on vimc; after 5 frames vimc is removed under libcamera (its platform device
+  # unbound), and the daemon must say so and still stop cleanly on SIGTERM.
+  run_trackd trackd-libcamera /trackd/libcamera.yaml 5 unbind $vimc_unbind
   stage trackd-libcamera
+  rmmod vimc && load_vimc
   /moccd-capture-check libcamera --label libcamera-vimc
   stage libcamera-vimc
-  # vimc removed under libcamera (its platform device unbound), last: vimc stays gone.
+  # vimc removed under the capture check: reported with the camera's id, then stop() returns.
   timeout -s KILL 30 /moccd-capture-check libcamera --label libcamera-unplug \
     --unplug /sys/bus/platform/drivers/vimc/unbind=vimc.0 ||
     echo "libcamera-unplug: exit status $?"
@@ -394,7 +424,7 @@ if tr -d '\r' < "$log" | grep -q "^MOCCD_VM_RESULT insmod"; then status=1; fi
 # datagram last; with a fault a camera_lost alert, then sets with every camera again.
 console_text=$(tr -d '\r' < "$log")
 field() { { grep -o " $2=[0-9]*" <<< "$1" || true; } | head -n 1 | cut -d= -f2; }
-check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT(0|1)
+check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT (0 none, 1 a camera lost and back, 2 lost for good)
   local label=$1 frames=$2 full_mask=$3 fault=$4
   local result summary received csv problems=()
   result=$(grep "^MOCCD_VM_TRACKD $label " <<< "$console_text" | tail -n 1)
@@ -416,7 +446,7 @@ check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT(0|1)
   valid=$(awk -F, '$4 == 1' <<< "$csv" | grep -c . || true)
   [ "$(field "$result" exit)" = 0 ] || problems+=("exit status $(field "$result" exit) on SIGTERM")
   local want=$frames
-  [ "$fault" = 0 ] || want=$((2 * frames))
+  [ "$fault" != 1 ] || want=$((2 * frames))
   [ "${tracked:-0}" -ge "$want" ] || problems+=("tracked ${tracked:-0} < $want")
   [ "$(field "$received" rejected)" = 0 ] || problems+=("the receiver rejected datagrams")
   [ "$(field "$received" gaps)" = 0 ] || problems+=("sequence gaps")
@@ -432,6 +462,10 @@ check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT(0|1)
       $5 == "none" && $7 == full && lost && NR > lost { back = 1 }
       END { exit !(lost && back) }' <<< "$csv" || problems+=("no camera_lost alert, then every camera back")
   fi
+  if [ "$fault" = 2 ]; then
+    awk -F, '$5 == "none" { pose = 1 } $5 == "camera_lost" && pose { lost = 1 } END { exit !lost }' \
+      <<< "$csv" || problems+=("no camera_lost alert after the removal")
+  fi
   say "$label: tracked=$tracked published=$published alerts=$alerts datagrams=$sequence" \
     "accepted=$accepted valid=$valid $(grep -o 'run_s=.*' <<< "$result")"
   if [ ${#problems[@]} -gt 0 ]; then
@@ -440,18 +474,8 @@ check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT(0|1)
     return 1
   fi
 }
-# After vimc's removal libcamera 0.0.3 aborts in Camera::stop() (an assertion in its pipeline
-# handler): said, not failed, since the backend has reported the loss by then.
-if [ $with_libcamera -eq 1 ] && ! grep -q "^libcamera stopped after the unplug" <<< "$console_text"; then
-  if grep -q 'assertion "data->queuedRequests_.empty()" failed in stop()' <<< "$console_text"; then
-    say "libcamera-unplug: libcamera 0.0.3 aborted in Camera::stop() after the removal (known)"
-  else
-    say "libcamera-unplug: stop() after the removal neither returned nor hit the known abort"
-    status=1
-  fi
-fi
 check_trackd trackd-v4l2 5 7 1 || status=1
-[ $with_libcamera -eq 0 ] || check_trackd trackd-libcamera 5 1 0 || status=1
+[ $with_libcamera -eq 0 ] || check_trackd trackd-libcamera 5 1 2 || status=1
 # Where the VM's time went: each stage's seconds, from the marks the VM printed.
 say "stages (s): $(grep -o 'MOCCD_VM_STAGE .*' <<< "$console_text" |
   awk '{ printf "%s%s=%.1f", sep, $2, $3 - last; sep = " "; last = $3 }')"

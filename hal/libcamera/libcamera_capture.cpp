@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "moccd/hal/removed_device_node.hpp"
 #include "v4l2/pixel_format.hpp"
 
 // Written against the API that Debian 12's libcamera 0.0.3 and the current releases share:
@@ -85,6 +86,15 @@ const FormatMapping kFormats[] = {
     {lc::formats::BGR888, V4L2_PIX_FMT_RGB24, " (colour as luma)"},
 };
 
+// The device nodes libcamera's pipeline handlers hold open.
+const char* const kDeviceNodes[] = {"/dev/video", "/dev/media", "/dev/v4l-subdev"};
+
+std::uint64_t frame_interval_ns(const LibcameraCaptureConfig& config) {
+  const std::uint64_t ns = static_cast<std::uint64_t>(config.interval_numerator) * 1000000000ull /
+                           std::max<std::uint32_t>(1, config.interval_denominator);
+  return ns != 0 ? ns : 1000000000ull / 30;
+}
+
 // A finished request waiting to be paired.
 struct Completed {
   lc::Request* request = nullptr;
@@ -120,6 +130,7 @@ struct LibcameraCapture::Engine {
     int head = 0;
     int count = 0;
     bool disconnected = false;
+    std::uint64_t completions = 0;
     // acquire()'s own.
     bool lost = false;
     bool stalled = false;
@@ -138,6 +149,20 @@ struct LibcameraCapture::Engine {
   std::condition_variable ready;
 
   // libcamera's thread. Cancelled requests (stop()) are not frames.
+  // Whether Camera::stop() may be called (see LibcameraCapture::stop()). A camera whose device
+  // still streams completes a queued request within a few frame intervals; one whose device is
+  // gone never does.
+  bool can_stop(Camera& cam, bool node_removed, std::uint64_t silence_ns) {
+    std::unique_lock<std::mutex> lock(mutex);
+    if (cam.disconnected) return false;
+    const int size = static_cast<int>(cam.requests.size());
+    if (cam.count == size || !node_removed) return true;  // libcamera holds none, or the device is there
+    const std::uint64_t seen = cam.completions;
+    ready.wait_for(lock, std::chrono::nanoseconds(silence_ns),
+                   [&] { return cam.completions != seen || cam.disconnected; });
+    return cam.completions != seen && !cam.disconnected;
+  }
+
   void completed(lc::Request* request) {
     if (request->status() == lc::Request::RequestCancelled) return;
     const std::uint64_t c = request->cookie() >> 8;
@@ -150,10 +175,16 @@ struct LibcameraCapture::Engine {
         cam.queue[(cam.head + cam.count) % size] = Completed{request, monotonic_ns()};
         ++cam.count;
       }
+      ++cam.completions;
     }
     ready.notify_all();
   }
 };
+
+namespace {
+// The engine stop() could not tear down, if any (see there): never freed.
+LibcameraCapture::Engine* g_kept_engine = nullptr;
+}  // namespace
 
 LibcameraCapture::LibcameraCapture(const LibcameraCaptureConfig& config) : config_(config) {
   if (config_.camera_count < 1) config_.camera_count = 1;
@@ -174,6 +205,11 @@ bool LibcameraCapture::frame_rate_set(int camera) const {
 
 Status LibcameraCapture::start() {
   stop();
+  if (g_kept_engine != nullptr) {
+    error_.set("libcamera: a camera removed while streaming is kept (see stop()); libcamera allows "
+               "no second camera manager in this process");
+    return Status::kUnsupported;
+  }
   stats_ = CaptureStats{};
   frame_index_ = 0;
   engine_ = std::make_unique<Engine>();
@@ -315,8 +351,7 @@ Status LibcameraCapture::start() {
 
   // Start every camera, then queue: free-running sensors start as close together as libcamera
   // allows.
-  const std::uint64_t interval_ns = static_cast<std::uint64_t>(config_.interval_numerator) *
-                                    1000000000ull / std::max<std::uint32_t>(1, config_.interval_denominator);
+  const std::uint64_t interval_ns = frame_interval_ns(config_);
   for (int c = 0; c < e.count; ++c) {
     Engine::Camera& cam = e.cameras[c];
     lc::ControlList controls(cam.camera->controls());
@@ -346,7 +381,7 @@ Status LibcameraCapture::start() {
       }
     }
   }
-  const std::uint64_t interval = interval_ns != 0 ? interval_ns : 1000000000ull / 30;
+  const std::uint64_t interval = interval_ns;
   rules_.mode = config_.pairing;
   rules_.tolerance_ns = config_.tolerance_ns != 0 ? config_.tolerance_ns : interval / 2;
   rules_.partner_timeout_ns =
@@ -362,12 +397,32 @@ Status LibcameraCapture::start() {
   return Status::kOk;
 }
 
+// libcamera 0.0.3 cannot stop a camera whose device went away while requests were queued on it:
+// STREAMOFF fails with ENODEV, the queued buffers never come back, and PipelineHandler::stop()
+// asserts that none is left (pipeline_handler.cpp:343: the process aborts). libcamera learns of a
+// removal only through udev's hotplug events; without them the backend tells it by a device node
+// libcamera holds that is gone and a camera that completes no request. Nor can such a camera be
+// destroyed unstopped: its pipeline's IPA thread still runs, and destroying a running thread ends
+// the process (std::terminate). So the engine holding it is kept, never freed, until the process
+// exits; the other cameras are stopped as usual. A kept engine's camera manager is the process's
+// one (libcamera allows no second): start() then refuses.
 void LibcameraCapture::stop() {
   if (!engine_) return;
   Engine& e = *engine_;
+  const bool node_removed =
+      holds_removed_file(kDeviceNodes, static_cast<int>(sizeof kDeviceNodes / sizeof kDeviceNodes[0]));
+  const std::uint64_t silence_ns = 4 * frame_interval_ns(config_) + 100 * kNsPerMs;
+  bool keep = false;
   for (int c = 0; c < capacity::kMaxCameras; ++c) {
     Engine::Camera& cam = e.cameras[c];
     if (!cam.camera) continue;
+    if (cam.running && !e.can_stop(cam, node_removed, silence_ns)) {
+      keep = true;
+      ++stats_.errors;
+      error_.set("%s: removed while streaming; libcamera cannot stop it, so it is kept until the "
+                 "process exits", cam.id.c_str());
+      continue;
+    }
     if (cam.running) cam.camera->stop();  // completes what is queued as cancelled
     cam.camera->requestCompleted.disconnect(engine_.get());
     cam.camera->disconnected.disconnect(&cam);
@@ -381,6 +436,10 @@ void LibcameraCapture::stop() {
     if (cam.acquired) cam.camera->release();
     cam.configuration.reset();
     cam.camera.reset();
+  }
+  if (keep) {
+    g_kept_engine = engine_.release();
+    return;
   }
   e.listed.clear();
   if (e.manager) e.manager->stop();

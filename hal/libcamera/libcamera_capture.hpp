@@ -17,7 +17,9 @@
 //
 // Faults: a camera that disappears (Camera::disconnected), a failed frame and a camera silent for
 // camera_timeout_ms are reported by one non-ok acquire() naming the camera id; the others go on. A
-// disconnected camera is not reopened here: stop() and start() again.
+// disconnected camera is not reopened here: stop() and start() again. A camera removed while it
+// streamed cannot be stopped or destroyed by libcamera 0.0.3 (it would abort the process): stop()
+// keeps its objects until the process exits, says so in last_error(), and start() then refuses.
 #pragma once
 
 #include <cstdint>

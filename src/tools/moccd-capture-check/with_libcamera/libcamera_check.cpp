@@ -1,5 +1,6 @@
 #include "libcamera_check.hpp"
 
+#include <sys/resource.h>
 #include <time.h>
 
 #include <cstdint>
@@ -14,6 +15,14 @@
 namespace moccd {
 namespace tools {
 namespace {
+
+// CPU time of the whole process (all threads, libcamera's included).
+long process_cpu_ms() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return (usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) * 1000L +
+         (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1000L;
+}
 
 std::uint64_t monotonic_ns() {
   timespec t{};
@@ -105,6 +114,7 @@ int run_libcamera_check(const char* label, int sets, const char* unplug) {
   if (unplug != nullptr) {
     log.expect(write_setting(unplug), "cannot write %s", unplug);
     const std::uint64_t t_unplug = monotonic_ns();
+    const long cpu_before = process_cpu_ms();
     for (int i = 0; i < 50; ++i) {
       const hal::FrameSet* set = nullptr;
       status = capture.acquire(&set, 500);
@@ -123,7 +133,8 @@ int run_libcamera_check(const char* label, int sets, const char* unplug) {
                "unplug: message '%s' lacks the camera", capture.last_error().c_str());
     log.expect(unplug_ms <= config.camera_timeout_ms + 1000, "unplug: reported after %ld ms",
                unplug_ms);
-    std::printf("libcamera unplug reported after %ld ms: %s: %s\n", unplug_ms, status_name(status),
+    std::printf("libcamera unplug reported after %ld ms (process CPU %ld ms meanwhile): %s: %s\n",
+                unplug_ms, process_cpu_ms() - cpu_before, status_name(status),
                 capture.last_error().c_str());
   }
   const hal::CaptureStats stats = capture.stats();
@@ -136,23 +147,24 @@ int run_libcamera_check(const char* label, int sets, const char* unplug) {
         log.failures() == 0 ? "" : " first_failure=", log.first());
     std::fflush(stdout);
   };
-  if (unplug != nullptr) {
-    // libcamera 0.0.3 aborts the process in Camera::stop() after such a removal (its pipeline
-    // handler asserts that no request is still queued): the result goes out before stop().
-    char extra[48];
-    std::snprintf(extra, sizeof extra, " unplug_ms=%ld", unplug_ms);
-    print_result(extra);
-  }
+  // After a removal libcamera 0.0.3 cannot stop the camera: stop() keeps it (and says so) instead
+  // of letting libcamera abort the process; the result line comes after stop(), so an abort fails.
   const std::uint64_t t_stop = monotonic_ns();
   capture.stop();
   const double stop_ms = static_cast<double>(monotonic_ns() - t_stop) / 1e6;
   if (unplug != nullptr) {
-    std::printf("libcamera stopped after the unplug in %.1f ms\n", stop_ms);
-  } else {
-    char extra[48];
-    std::snprintf(extra, sizeof extra, " stop_ms=%.1f", stop_ms);
-    print_result(extra);
+    log.expect(std::strstr(capture.last_error().c_str(), "kept until the process exits") != nullptr,
+               "unplug: stop() did not keep the removed camera: '%s'", capture.last_error().c_str());
+    std::printf("libcamera stopped after the unplug in %.1f ms: %s\n", stop_ms,
+                capture.last_error().c_str());
   }
+  char extra[64];
+  if (unplug != nullptr) {
+    std::snprintf(extra, sizeof extra, " unplug_ms=%ld stop_ms=%.1f", unplug_ms, stop_ms);
+  } else {
+    std::snprintf(extra, sizeof extra, " stop_ms=%.1f", stop_ms);
+  }
+  print_result(extra);
   return log.failures() == 0 ? 0 : 1;
 }
 
