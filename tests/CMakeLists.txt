@@ -22,7 +22,7 @@ endif()
 
 # Every folder of tests/ but support/ is one test binary with all project libraries.
 set(project_libs moccd moccd_io moccd_hal_common)
-foreach(optional IN ITEMS moccd_hal_file moccd_hal_v4l2 moccd_render moccd_reference moccd_eval moccd_stream
+foreach(optional IN ITEMS moccd_hal_file moccd_hal_v4l2 moccd_hal_libcamera moccd_render moccd_reference moccd_eval moccd_stream
                          moccd_daemon)
   if(TARGET ${optional})
     list(APPEND project_libs ${optional})
@@ -31,6 +31,10 @@ endforeach()
 file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir IN LISTS test_dirs)
   get_filename_component(area ${dir} NAME)
+  # tests/libcamera needs the libcamera backend, built only where libcamera-dev is installed.
+  if(area STREQUAL "libcamera" AND NOT TARGET moccd_hal_libcamera)
+    continue()
+  endif()
   if(IS_DIRECTORY ${dir} AND NOT area STREQUAL "support" AND NOT area STREQUAL "data")
     moccd_test_folder(${dir} LIBS ${project_libs} ${reference_libs})
   endif()

@@ -12,18 +12,15 @@
 #include <libcamera/version.h>
 #include <linux/videodev2.h>
 #include <sys/mman.h>
-#include <time.h>
 
 #include <array>
-#include <chrono>
-#include <condition_variable>
 #include <cstdio>
 #include <cstring>
-#include <mutex>
 #include <string>
 #include <vector>
 
 #include "moccd/hal/removed_device_node.hpp"
+#include "libcamera/completed_requests.hpp"
 #include "v4l2/pixel_format.hpp"
 
 // Written against the API that Debian 12's libcamera 0.0.3 and the current releases share:
@@ -41,12 +38,6 @@ namespace lc = libcamera;
 namespace {
 
 constexpr std::uint64_t kNsPerMs = 1000000ull;
-
-std::uint64_t monotonic_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(t.tv_nsec);
-}
 
 // libcamera formats whose samples the V4L2 grey conversions read, deepest first. Raw Bayer
 // samples are taken as grey (a monochrome sensor reports R8/R10/R12; a Bayer sensor's raw values
@@ -95,15 +86,10 @@ std::uint64_t frame_interval_ns(const LibcameraCaptureConfig& config) {
   return ns != 0 ? ns : 1000000000ull / 30;
 }
 
-// A finished request waiting to be paired.
-struct Completed {
-  lc::Request* request = nullptr;
-  std::uint64_t arrival_ns = 0;
-};
-
 }  // namespace
 
-struct LibcameraCapture::Engine {
+// The libcamera objects of one start(), and the completion handling they feed.
+struct LibcameraCapture::Engine final : RequestRequeue {
   struct Mapping {
     void* address = nullptr;
     std::size_t length = 0;
@@ -114,7 +100,7 @@ struct LibcameraCapture::Engine {
     std::unique_ptr<lc::CameraConfiguration> configuration;
     std::unique_ptr<lc::FrameBufferAllocator> allocator;
     lc::Stream* stream = nullptr;
-    std::vector<std::unique_ptr<lc::Request>> requests;
+    std::vector<std::unique_ptr<lc::Request>> requests;  // cookie: camera << 8 | index
     Mapping mappings[capacity::kMaxCaptureBuffers];
     const GreyFormat* format = nullptr;
     std::size_t stride = 0;
@@ -125,19 +111,6 @@ struct LibcameraCapture::Engine {
     bool rate_set = false;
     std::string id;
     char description[96] = {};
-    // Guarded by Engine::mutex: filled on libcamera's thread, emptied by acquire().
-    Completed queue[capacity::kMaxCaptureBuffers];
-    int head = 0;
-    int count = 0;
-    bool disconnected = false;
-    std::uint64_t completions = 0;
-    // acquire()'s own.
-    bool lost = false;
-    bool stalled = false;
-    bool have_sequence = false;
-    std::uint32_t last_sequence = 0;
-    std::uint64_t last_frame_ns = 0;
-    std::uint32_t lost_frames = 0;
   };
 
   std::unique_ptr<lc::CameraManager> manager;
@@ -145,39 +118,37 @@ struct LibcameraCapture::Engine {
   std::vector<std::shared_ptr<lc::Camera>> listed;
   Camera cameras[capacity::kMaxCameras];
   int count = 0;
-  std::mutex mutex;
-  std::condition_variable ready;
+  CompletedRequests completed_requests;
 
-  // libcamera's thread. Cancelled requests (stop()) are not frames.
-  // Whether Camera::stop() may be called (see LibcameraCapture::stop()). A camera whose device
-  // still streams completes a queued request within a few frame intervals; one whose device is
-  // gone never does.
-  bool can_stop(Camera& cam, bool node_removed, std::uint64_t silence_ns) {
-    std::unique_lock<std::mutex> lock(mutex);
-    if (cam.disconnected) return false;
-    const int size = static_cast<int>(cam.requests.size());
-    if (cam.count == size || !node_removed) return true;  // libcamera holds none, or the device is there
-    const std::uint64_t seen = cam.completions;
-    ready.wait_for(lock, std::chrono::nanoseconds(silence_ns),
-                   [&] { return cam.completions != seen || cam.disconnected; });
-    return cam.completions != seen && !cam.disconnected;
-  }
-
+  // libcamera's thread: what the backend reads of a finished request, copied.
   void completed(lc::Request* request) {
-    if (request->status() == lc::Request::RequestCancelled) return;
     const std::uint64_t c = request->cookie() >> 8;
     if (c >= static_cast<std::uint64_t>(count)) return;
-    Camera& cam = cameras[c];
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      const int size = static_cast<int>(cam.requests.size());
-      if (cam.count < size) {
-        cam.queue[(cam.head + cam.count) % size] = Completed{request, monotonic_ns()};
-        ++cam.count;
-      }
-      ++cam.completions;
+    const Camera& cam = cameras[c];
+    RequestOutcome outcome;
+    outcome.buffer = static_cast<int>(request->cookie() & 0xff);
+    const lc::FrameBuffer* buffer = request->findBuffer(cam.stream);
+    if (request->status() == lc::Request::RequestCancelled || buffer == nullptr ||
+        buffer->metadata().status == lc::FrameMetadata::FrameCancelled) {
+      outcome.kind = RequestOutcome::Kind::kCancelled;
+    } else {
+      const lc::FrameMetadata& meta = buffer->metadata();
+      outcome.kind = meta.status == lc::FrameMetadata::FrameSuccess ? RequestOutcome::Kind::kFrame
+                                                                    : RequestOutcome::Kind::kFrameError;
+      outcome.sequence = meta.sequence;
+      const std::optional<std::int64_t> sensor = request->metadata().get(lc::controls::SensorTimestamp);
+      outcome.timestamp_ns = sensor ? static_cast<std::uint64_t>(*sensor) : meta.timestamp;
+      outcome.bytes_used = meta.planes().empty() ? 0 : meta.planes()[0].bytesused;
     }
-    ready.notify_all();
+    completed_requests.complete(static_cast<int>(c), outcome);
+  }
+
+  bool requeue(int camera, int buffer) override {
+    Camera& cam = cameras[camera];
+    if (buffer < 0 || buffer >= static_cast<int>(cam.requests.size())) return false;
+    lc::Request* request = cam.requests[static_cast<std::size_t>(buffer)].get();
+    request->reuse(lc::Request::ReuseBuffers);
+    return cam.camera->queueRequest(request) >= 0;
   }
 };
 
@@ -211,7 +182,6 @@ Status LibcameraCapture::start() {
     return Status::kUnsupported;
   }
   stats_ = CaptureStats{};
-  frame_index_ = 0;
   engine_ = std::make_unique<Engine>();
   Engine& e = *engine_;
   e.manager = std::make_unique<lc::CameraManager>();
@@ -338,20 +308,35 @@ Status LibcameraCapture::start() {
     widths[c] = cam.width;
     heights[c] = cam.height;
     cam.camera->requestCompleted.connect(engine_.get(), &Engine::completed);
-    Engine::Camera* self = &cam;
     Engine* engine = engine_.get();
-    cam.camera->disconnected.connect(self, [engine, self]() {
-      {
-        std::lock_guard<std::mutex> lock(engine->mutex);
-        self->disconnected = true;
-      }
-      engine->ready.notify_all();
-    });
+    cam.camera->disconnected.connect(&cam, [engine, c]() { engine->completed_requests.disconnect(c); });
   }
+
+  const std::uint64_t interval_ns = frame_interval_ns(config_);
+  rules_.mode = config_.pairing;
+  rules_.tolerance_ns = config_.tolerance_ns != 0 ? config_.tolerance_ns : interval_ns / 2;
+  rules_.partner_timeout_ns =
+      config_.partner_timeout_ns != 0 ? config_.partner_timeout_ns : 2 * interval_ns;
+  rules_.min_cameras = config_.min_cameras_per_set != 0 ? config_.min_cameras_per_set
+                                                        : (e.count > 1 ? 2 : 1);
+  const Status status = pool_.allocate(e.count, widths, heights, error_);
+  if (!ok(status)) {
+    stop();
+    return status;
+  }
+  RequestCamera streams[capacity::kMaxCameras];
+  for (int c = 0; c < e.count; ++c) {
+    const Engine::Camera& cam = e.cameras[c];
+    streams[c].id = cam.id.c_str();
+    streams[c].format = cam.format;
+    streams[c].stride = cam.stride;
+    streams[c].buffer_count = static_cast<int>(cam.requests.size());
+    for (int i = 0; i < streams[c].buffer_count; ++i) streams[c].buffers[i] = cam.mappings[i].data;
+  }
+  e.completed_requests.reset(e.count, streams, rules_, config_.camera_timeout_ms, pool_, e);
 
   // Start every camera, then queue: free-running sensors start as close together as libcamera
   // allows.
-  const std::uint64_t interval_ns = frame_interval_ns(config_);
   for (int c = 0; c < e.count; ++c) {
     Engine::Camera& cam = e.cameras[c];
     lc::ControlList controls(cam.camera->controls());
@@ -369,7 +354,6 @@ Status LibcameraCapture::start() {
       return Status::kIoError;
     }
     cam.running = true;
-    cam.last_frame_ns = monotonic_ns();
   }
   for (int c = 0; c < e.count; ++c) {
     Engine::Camera& cam = e.cameras[c];
@@ -381,18 +365,7 @@ Status LibcameraCapture::start() {
       }
     }
   }
-  const std::uint64_t interval = interval_ns;
-  rules_.mode = config_.pairing;
-  rules_.tolerance_ns = config_.tolerance_ns != 0 ? config_.tolerance_ns : interval / 2;
-  rules_.partner_timeout_ns =
-      config_.partner_timeout_ns != 0 ? config_.partner_timeout_ns : 2 * interval;
-  rules_.min_cameras = config_.min_cameras_per_set != 0 ? config_.min_cameras_per_set
-                                                        : (e.count > 1 ? 2 : 1);
-  const Status status = pool_.allocate(e.count, widths, heights, error_);
-  if (!ok(status)) {
-    stop();
-    return status;
-  }
+  e.completed_requests.started();
   e.listed.clear();
   return Status::kOk;
 }
@@ -416,7 +389,7 @@ void LibcameraCapture::stop() {
   for (int c = 0; c < capacity::kMaxCameras; ++c) {
     Engine::Camera& cam = e.cameras[c];
     if (!cam.camera) continue;
-    if (cam.running && !e.can_stop(cam, node_removed, silence_ns)) {
+    if (cam.running && !e.completed_requests.can_stop(c, node_removed, silence_ns)) {
       keep = true;
       ++stats_.errors;
       error_.set("%s: removed while streaming; libcamera cannot stop it, so it is kept until the "
@@ -453,150 +426,7 @@ Status LibcameraCapture::acquire(const FrameSet** frames, int timeout_ms) {
     error_.set("libcamera: acquire %s", engine_ ? "without an output" : "before start");
     return Status::kInvalidArgument;
   }
-  *frames = nullptr;
-  Engine& e = *engine_;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-  const std::uint64_t limit = static_cast<std::uint64_t>(config_.camera_timeout_ms) * kNsPerMs;
-  FrameSet* set = nullptr;
-  std::uint64_t earliest = 0;
-  std::uint64_t latest = 0;
-  for (;;) {
-    Completed taken[capacity::kMaxCameras];
-    unsigned mask = 0;
-    bool deliver = false;
-    {
-      std::unique_lock<std::mutex> lock(e.mutex);
-      for (;;) {
-        const std::uint64_t now = monotonic_ns();
-        for (int c = 0; c < e.count; ++c) {
-          Engine::Camera& cam = e.cameras[c];
-          if (cam.disconnected && !cam.lost) {
-            cam.lost = true;
-            ++stats_.errors;
-            error_.set("%s: camera disconnected", cam.id.c_str());
-            return Status::kDeviceLost;
-          }
-          if (!cam.lost && !cam.stalled && cam.count == 0 && now - cam.last_frame_ns > limit) {
-            cam.stalled = true;
-            ++stats_.errors;
-            error_.set("%s: no frame for %d ms", cam.id.c_str(), config_.camera_timeout_ms);
-            return Status::kTimeout;
-          }
-        }
-        PairingHead heads[capacity::kMaxCameras];
-        for (int c = 0; c < e.count; ++c) {
-          const Engine::Camera& cam = e.cameras[c];
-          heads[c].expected = !cam.lost && !cam.stalled;
-          heads[c].has_frame = cam.count > 0;
-          heads[c].queue_full = cam.count >= static_cast<int>(cam.requests.size()) - 1;
-          if (!heads[c].has_frame) continue;
-          const Completed& done = cam.queue[cam.head];
-          const lc::FrameBuffer* buffer = done.request->findBuffer(cam.stream);
-          const std::optional<std::int64_t> sensor =
-              done.request->metadata().get(lc::controls::SensorTimestamp);
-          heads[c].timestamp_ns = sensor ? static_cast<std::uint64_t>(*sensor)
-                                         : buffer->metadata().timestamp;
-          heads[c].sequence = buffer->metadata().sequence;
-          heads[c].arrival_ns = done.arrival_ns;
-        }
-        const PairingDecision decision = decide_pairing(heads, e.count, rules_, now);
-        if (decision.kind != PairingDecision::kWait) {
-          mask = decision.camera_mask;
-          deliver = decision.kind == PairingDecision::kDeliver;
-          for (int c = 0; c < e.count; ++c) {
-            if ((mask & (1u << c)) == 0) continue;
-            Engine::Camera& cam = e.cameras[c];
-            taken[c] = cam.queue[cam.head];
-            cam.head = (cam.head + 1) % static_cast<int>(cam.requests.size());
-            --cam.count;
-          }
-          break;
-        }
-        auto wake = deadline;
-        if (decision.anchor >= 0 && decision.wait_until_ns > now) {
-          const auto pairing = std::chrono::steady_clock::now() +
-                               std::chrono::nanoseconds(decision.wait_until_ns - now);
-          if (pairing < wake) wake = pairing;
-        }
-        if (std::chrono::steady_clock::now() >= deadline) {
-          error_.set("libcamera: no frame set within %d ms", timeout_ms);
-          return Status::kTimeout;
-        }
-        e.ready.wait_until(lock, wake);
-      }
-    }
-
-    // Outside the lock: convert the taken frames, then hand their requests back to libcamera.
-    set = deliver ? pool_.borrow() : nullptr;
-    earliest = 0;
-    latest = 0;
-    bool any = false;
-    bool requeue_failed = false;
-    for (int c = 0; c < e.count; ++c) {
-      if (set != nullptr) set->cameras[c].present = false;
-      if ((mask & (1u << c)) == 0) continue;
-      Engine::Camera& cam = e.cameras[c];
-      lc::Request* request = taken[c].request;
-      const lc::FrameBuffer* buffer = request->findBuffer(cam.stream);
-      const lc::FrameMetadata& meta = buffer->metadata();
-      std::uint32_t gap = cam.have_sequence ? meta.sequence - cam.last_sequence - 1u : 0u;
-      cam.have_sequence = true;
-      cam.last_sequence = meta.sequence;
-      cam.last_frame_ns = taken[c].arrival_ns;
-      cam.stalled = false;
-      stats_.frames_dropped += gap;
-      const std::optional<std::int64_t> sensor = request->metadata().get(lc::controls::SensorTimestamp);
-      const std::uint64_t stamp = sensor ? static_cast<std::uint64_t>(*sensor) : meta.timestamp;
-      const std::size_t index = request->cookie() & 0xff;
-      bool used = false;
-      if (set != nullptr && meta.status == lc::FrameMetadata::FrameSuccess) {
-        ImageBuffer image = pool_.buffer(set, c);
-        const std::size_t bytes = meta.planes().empty() ? 0 : meta.planes()[0].bytesused;
-        if (convert_grey(*cam.format, cam.mappings[index].data, bytes, cam.stride, image)) {
-          CameraFrame& f = set->cameras[c];
-          f.present = true;
-          f.image.max_value = image.max_value;
-          f.timestamp_ns = stamp;
-          f.sequence = meta.sequence;
-          f.dropped_before = cam.lost_frames + gap;
-          cam.lost_frames = 0;
-          earliest = any && earliest < stamp ? earliest : stamp;
-          latest = any && latest > stamp ? latest : stamp;
-          any = true;
-          used = true;
-        }
-      }
-      if (!used) {
-        cam.lost_frames += gap + 1;
-        if (!deliver) {
-          ++stats_.unpaired_frames;
-        } else {
-          ++stats_.frames_dropped;  // pool full, a failed frame or a short buffer
-        }
-      }
-      request->reuse(lc::Request::ReuseBuffers);
-      if (cam.camera->queueRequest(request) < 0 && !cam.lost) {
-        cam.lost = true;
-        ++stats_.errors;
-        error_.set("%s: cannot queue a request", cam.id.c_str());
-        requeue_failed = true;  // the other cameras' requests still go back
-      }
-    }
-    if (requeue_failed) {
-      if (set != nullptr) pool_.give_back(set);
-      return Status::kIoError;
-    }
-    if (set != nullptr && any) break;
-    // Nothing to hand out from this decision (unpaired, or the pool full): wait on.
-    if (set != nullptr) pool_.give_back(set);
-  }
-  set->frame_index = frame_index_++;
-  set->timestamp_ns = earliest;
-  set->skew_ns = static_cast<std::int64_t>(latest - earliest);
-  ++stats_.sets_delivered;
-  if (set->present_count() < e.count) ++stats_.incomplete_sets;
-  *frames = set;
-  return Status::kOk;
+  return engine_->completed_requests.acquire(frames, timeout_ms, error_, stats_);
 }
 
 }  // namespace hal

@@ -3,10 +3,11 @@
 // converted into the frame pool.
 //
 // Thread model: libcamera runs its own threads; requests complete on the camera manager's thread,
-// which only puts the finished request into a fixed per-camera queue (a mutex and a condition
-// variable, no allocation on our side). acquire() waits on that queue on the caller's thread,
-// pairs, converts into a pool slot and requeues the request (Request::reuse, created once in
-// start()).
+// which only copies what the backend reads of the finished request (a RequestOutcome) into a fixed
+// per-camera queue of CompletedRequests (completed_requests.hpp: a mutex and a condition variable,
+// no allocation on our side). acquire() waits on that queue on the caller's thread, pairs,
+// converts into a pool slot and requeues the request (Request::reuse, created once in start()).
+// CompletedRequests holds no libcamera type, so host tests drive it with outcomes vimc cannot give.
 //
 // Heap: start() allocates: the CameraManager, the configurations, the FrameBufferAllocator's
 // buffers, the requests and the frame pool. After start() this class allocates nothing, but
@@ -15,9 +16,11 @@
 // pipeline handler). The no-heap contract therefore holds for the tracker core and the V4L2
 // backend, not for this backend's steady state.
 //
-// Faults: a camera that disappears (Camera::disconnected), a failed frame and a camera silent for
-// camera_timeout_ms are reported by one non-ok acquire() naming the camera id; the others go on. A
-// disconnected camera is not reopened here: stop() and start() again. A camera removed while it
+// Faults: a camera that disappears (Camera::disconnected), a request libcamera cancelled (it could
+// not queue it to the device), a refused requeue and a camera silent for camera_timeout_ms are
+// reported by one non-ok acquire() naming the camera id; the others go on. A failed frame
+// (FrameMetadata::FrameError) is a drop, as a corrupt V4L2 buffer is. A lost camera is not
+// reopened here: stop() and start() again. A camera removed while it
 // streamed cannot be stopped or destroyed by libcamera 0.0.3 (it would abort the process): stop()
 // keeps its objects until the process exits, says so in last_error(), and start() then refuses.
 #pragma once
@@ -78,7 +81,6 @@ class LibcameraCapture final : public CaptureSource {
   std::unique_ptr<Engine> engine_;
   FramePool pool_;
   PairingRules rules_;
-  std::uint64_t frame_index_ = 0;
   Message error_;
   CaptureStats stats_;
 };

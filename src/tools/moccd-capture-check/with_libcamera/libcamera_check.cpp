@@ -127,7 +127,9 @@ int run_libcamera_check(const char* label, int sets, const char* unplug) {
         break;  // the acquire's own wait, not a camera fault: wait on
     }
     unplug_ms = static_cast<long>((monotonic_ns() - t_unplug) / 1000000ull);
-    log.expect(status == Status::kTimeout || status == Status::kDeviceLost, "unplug: got %s: %s",
+    // A timeout, or a request libcamera cancelled because the gone device refused it.
+    log.expect(status == Status::kTimeout || status == Status::kDeviceLost || status == Status::kIoError,
+               "unplug: got %s: %s",
                status_name(status), capture.last_error().c_str());
     log.expect(std::strstr(capture.last_error().c_str(), capture.camera_id(0)) != nullptr,
                "unplug: message '%s' lacks the camera", capture.last_error().c_str());
