@@ -8,9 +8,10 @@
 #    fatal streaming error, a silent camera, a refused STREAMON on reopen, a refused QBUF);
 #  - moccd-trackd runs with hal: v4l2 on three vivid cameras (camera 1 unplugged half-way) and
 #    moccd-recv verifies its stream over loopback;
-#  - where the libcamera backend is built: moccd-trackd with hal: libcamera on vimc, the capture
-#    check on vimc, and vimc removed under libcamera (vimc is not in Debian's kernel: it is built
-#    here as an out-of-tree module from linux-source with the matching linux-headers).
+#  - where the libcamera backend is built: moccd-trackd with hal: libcamera on vimc with vimc
+#    removed under it (exit 0 on SIGTERM, a camera_lost alert), the capture check on vimc, and
+#    vimc removed under the capture check (vimc is not in Debian's kernel: it is built here as an
+#    out-of-tree module from linux-source with the matching linux-headers).
 # Each check prints result lines; the host reads them from the serial console and fails on a
 # missing or failed result.
 #
