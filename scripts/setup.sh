@@ -27,6 +27,15 @@ cross_packages=(g++-aarch64-linux-gnu qemu-user)
 # build/deps/aarch64 (see unpack_cross_dev below) and only its runtime is installed.
 cross_target_packages=(libcpputest-dev:arm64 libyaml-cpp0.7:arm64 libsodium-dev:arm64)
 cross_unpacked_packages=(libyaml-cpp-dev:arm64 libyaml-cpp0.7:arm64)
+# libcamera (hal/libcamera) and the libraries it needs that no other arm64 package here installs.
+# Unpacked, not installed: through multiarch the host's libgnutls30 would have to be upgraded to
+# the arm64 package's version (Multi-Arch: same; the installed one may be gone from the archive),
+# and libudev1 with systemd unless pinned.
+cross_unpacked_packages+=(libcamera-dev:arm64 libcamera0.0.3:arm64 libdw1:arm64 libelf1:arm64
+  libbz2-1.0:arm64 zlib1g:arm64 liblzma5:arm64 libzstd1:arm64 libgnutls30:arm64 libgmp10:arm64
+  libhogweed6:arm64 libnettle8:arm64 libp11-kit0:arm64 libffi8:arm64 libtasn1-6:arm64
+  libidn2-0:arm64 libunistring2:arm64 liblttng-ust1:arm64 liblttng-ust-common1:arm64
+  liblttng-ust-ctl5:arm64 libnuma1:arm64 libudev1:arm64 libunwind8:arm64 libyaml-0-2:arm64)
 deps_dir="$(cd "$(dirname "$0")/.." && pwd)/build/deps/aarch64"
 
 unpack_cross_dev() {

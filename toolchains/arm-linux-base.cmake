@@ -21,5 +21,7 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 # ctest runs the target's test binaries on the build host through qemu user-mode emulation. The
 # loader under -L is the cross toolchain's; LD_LIBRARY_PATH makes it take the C library of the same
 # build, not the multiarch one in /lib/<triple> (a mismatched pair hangs in the first pthread_create).
+# Libraries scripts/setup.sh unpacked for the target (libcamera and its dependencies) come after.
+get_filename_component(moccd_target_deps ${CMAKE_CURRENT_LIST_DIR}/../build/deps/${CMAKE_SYSTEM_PROCESSOR} ABSOLUTE)
 set(CMAKE_CROSSCOMPILING_EMULATOR ${MOCCD_QEMU} -L /usr/${MOCCD_TARGET_TRIPLE}
-    -E LD_LIBRARY_PATH=/usr/${MOCCD_TARGET_TRIPLE}/lib)
+    -E LD_LIBRARY_PATH=/usr/${MOCCD_TARGET_TRIPLE}/lib:${moccd_target_deps}/usr/lib/${MOCCD_TARGET_TRIPLE}:${moccd_target_deps}/lib/${MOCCD_TARGET_TRIPLE})
