@@ -76,3 +76,12 @@ health:
   stall_timeout_ms: 500        # no tracking result this long: a datagram with state lost goes out;
                                # a thread stuck this long also withholds systemd's watchdog
   status_interval_ms: 1000     # status line to stderr (the journal) and systemd's STATUS
+  # Before the tracker, a camera is left out of a frame set (the state degrades; counted on the
+  # status line) when it repeats its previous image exactly (frozen), when it was exposed apart
+  # from the others, or when its image has no spatial structure (i.i.d. noise, constant):
+  min_image_structure: 0.5     # least neighbour-pixel correlation of the image's best 32x32 tile
+                               # (0..0.95; 0: off). i.i.d. noise gives about 0, the rendered
+                               # benchmark's images at least 0.978 (docs/reliability.md)
+  max_skew_ms: 20              # cameras of a set stamped further apart than this are not fused:
+                               # the largest group within it is kept (half the frame interval at
+                               # 25 fps, the capture backends' default pairing tolerance there)

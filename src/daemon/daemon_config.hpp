@@ -10,6 +10,7 @@
 #include "moccd/tracker.hpp"
 #include "moccd/types.hpp"
 #include "file/fault_plan.hpp"
+#include "moccd/hal/camera_screen.hpp"
 #include "libcamera/libcamera_capture.hpp"
 #include "v4l2/v4l2_capture.hpp"
 
@@ -73,6 +74,9 @@ struct DaemonConfig {
   // health
   int stall_timeout_ms = 500;    // no tracking result for this long: a lost datagram goes out
   int status_interval_ms = 1000;
+  // The camera screen before the tracker (hal/camera_screen.hpp): health.min_image_structure is
+  // its min_tile_correlation (0: off), health.max_skew_ms its max_skew_ns.
+  hal::CameraScreenConfig screen;
 };
 
 // Reads `path` (at most kMaxConfigFileBytes) over the defaults already in `config`.

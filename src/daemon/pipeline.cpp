@@ -31,6 +31,7 @@ Status Pipeline::init(const DaemonConfig& config, hal::CaptureSource& source, bo
                       const Rig& rig, const PersonDimensions& person, const Phi& initial_pose,
                       const StreamKey& key, std::uint64_t session, Message& error) {
   config_ = config;
+  screen_ = hal::CameraScreen(config.screen);
   source_ = &source;
   live_timestamps_ = live_timestamps;
   lockstep_ = config.hal == HalKind::kFile && config.pacing == Pacing::kLockstep;
@@ -189,23 +190,21 @@ void Pipeline::worker_loop(int instance) {
 }
 
 void Pipeline::track(const hal::FrameSet& set, std::uint64_t acquired_ns, PoseItem& item) {
-  // A camera whose image repeats its previous one exactly is frozen (hal/frozen_frame.hpp): its
-  // stale image is left out, so the tracker sees the camera as missing and never reports
-  // tracking on it. Every present camera is checked, so a camera is judged on consecutive images.
-  ImageView images[capacity::kMaxCameras];
-  for (int c = 0; c < set.camera_count && c < capacity::kMaxCameras; ++c) {
-    const ImageView image = set.cameras[c].present ? set.cameras[c].image : ImageView{};
-    if (frozen_.repeated(c, image)) {
-      frozen_images_.fetch_add(1, std::memory_order_relaxed);
-      continue;
-    }
-    images[c] = image;
-  }
+  // The camera screen (hal/camera_screen.hpp) leaves out a camera exposed apart from the others,
+  // frozen (its image repeats the previous one) or without spatial structure (noise, constant):
+  // the tracker sees it as missing and never reports tracking on it. The tracker's time is that
+  // of the cameras kept.
+  screen_.screen(set, screened_);
+  if (screened_.frozen > 0) frozen_images_.fetch_add(screened_.frozen, std::memory_order_relaxed);
+  if (screened_.skewed > 0) skewed_images_.fetch_add(screened_.skewed, std::memory_order_relaxed);
+  if (screened_.unstructured > 0) unstructured_images_.fetch_add(screened_.unstructured, std::memory_order_relaxed);
+  const ImageView* images = screened_.images;
+  const std::uint64_t timestamp_ns = screened_.timestamp_ns;
   TrackOutput out;
   if (worker_count_ == 0) {
-    tracker_.step(set.frame_index, set.timestamp_ns, images, out);
+    tracker_.step(set.frame_index, timestamp_ns, images, out);
   } else {
-    tracker_.predict(set.timestamp_ns);
+    tracker_.predict(timestamp_ns);
     {
       std::lock_guard<std::mutex> lock(round_mutex_);
       round_images_ = images;
@@ -218,7 +217,7 @@ void Pipeline::track(const hal::FrameSet& set, std::uint64_t acquired_ns, PoseIt
       std::unique_lock<std::mutex> lock(round_mutex_);
       round_done_.wait(lock, [&] { return round_pending_ == 0; });
     }
-    tracker_.conclude(set.frame_index, set.timestamp_ns, images, out);
+    tracker_.conclude(set.frame_index, timestamp_ns, images, out);
   }
   to_datagram(out, item.pose);
   item.start_ns = live_timestamps_ ? set.timestamp_ns : acquired_ns;
@@ -329,6 +328,8 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.frames_tracked = frames_tracked_.load(std::memory_order_relaxed);
   s.incomplete_sets = incomplete_sets_.load(std::memory_order_relaxed);
   s.frozen_images = frozen_images_.load(std::memory_order_relaxed);
+  s.skewed_images = skewed_images_.load(std::memory_order_relaxed);
+  s.unstructured_images = unstructured_images_.load(std::memory_order_relaxed);
   s.source_dropped = source_dropped_.load(std::memory_order_relaxed);
   s.capture_errors = capture_errors_.load(std::memory_order_relaxed);
   s.poses_published = poses_published_.load(std::memory_order_relaxed);
@@ -346,10 +347,10 @@ void Pipeline::format_status(char* out, std::size_t size) const {
   static const char* const kStates[] = {"tracking", "degraded", "lost"};
   std::snprintf(out, size,
                 "frames=%" PRIu64 " tracked=%" PRIu64 " drops=%" PRIu64 " source_drops=%" PRIu64
-                " incomplete=%" PRIu64 " frozen=%" PRIu64 " state=%s published=%" PRIu64
+                " incomplete=%" PRIu64 " frozen=%" PRIu64 " skewed=%" PRIu64 " unstructured=%" PRIu64 " state=%s published=%" PRIu64
                 " alerts=%" PRIu64 " send_failures=%" PRIu64 " latency_ms p50=%.2f p99=%.2f max=%.2f",
                 s.frames_captured, s.frames_tracked, s.frames_dropped + s.pose_ring_drops,
-                s.source_dropped, s.incomplete_sets, s.frozen_images, kStates[s.state > 2 ? 2 : s.state],
+                s.source_dropped, s.incomplete_sets, s.frozen_images, s.skewed_images, s.unstructured_images, kStates[s.state > 2 ? 2 : s.state],
                 s.poses_published, s.alerts_sent, s.send_failures, s.latency.median_ms,
                 s.latency.p99_ms, s.latency.max_ms);
 }

@@ -23,7 +23,7 @@
 #include "daemon/pose_sender.hpp"
 #include "daemon/spsc_ring.hpp"
 #include "moccd/hal/capture.hpp"
-#include "moccd/hal/frozen_frame.hpp"
+#include "moccd/hal/camera_screen.hpp"
 #include "moccd/pose_stream.hpp"
 #include "moccd/tracker.hpp"
 
@@ -41,6 +41,8 @@ struct PipelineSnapshot {
   std::uint64_t frames_tracked = 0;
   std::uint64_t incomplete_sets = 0;  // sets with a camera missing
   std::uint64_t frozen_images = 0;    // camera images left out because they repeated the last one
+  std::uint64_t skewed_images = 0;    // ... because they were stamped apart from the others
+  std::uint64_t unstructured_images = 0;  // ... because they had no spatial structure
   std::uint64_t source_dropped = 0;   // frames the source itself lost (CaptureStats)
   std::uint64_t capture_errors = 0;
   std::uint64_t poses_published = 0;  // datagrams with a tracking result
@@ -118,7 +120,8 @@ class Pipeline {
   bool live_timestamps_ = false;
   bool lockstep_ = false;  // file HAL paced in lockstep: capture and tracking wait, never drop
   Tracker tracker_;
-  hal::FrozenFrameDetector frozen_;  // tracking thread only
+  hal::CameraScreen screen_;  // tracking thread only
+  hal::ScreenedSet screened_;
   PoseSender sender_;
   std::uint64_t session_ = 0;
   std::uint64_t stall_ns_ = 0;
@@ -158,7 +161,7 @@ class Pipeline {
 
   // Counters (see PipelineSnapshot).
   std::atomic<std::uint64_t> frames_captured_{0}, frames_dropped_{0}, frames_tracked_{0},
-      incomplete_sets_{0}, frozen_images_{0}, source_dropped_{0}, capture_errors_{0}, poses_published_{0},
+      incomplete_sets_{0}, frozen_images_{0}, skewed_images_{0}, unstructured_images_{0}, source_dropped_{0}, capture_errors_{0}, poses_published_{0},
       alerts_sent_{0}, pose_ring_drops_{0}, send_failures_{0}, sequence_{0};
   std::atomic<std::uint8_t> state_{2};
   LatencyHistogram latency_;

@@ -155,6 +155,9 @@ TEST(DaemonConfig, TheExampleIsValid) {
   LONGS_EQUAL(48, config.tracker.moccd.samples_per_camera);
   STRCMP_EQUAL("/etc/moccd/moccd.key", config.key_file);
   LONGS_EQUAL(500, config.stall_timeout_ms);
+  // The example states the camera screen's defaults.
+  DOUBLES_EQUAL(hal::kDefaultMinTileCorrelation, config.screen.min_tile_correlation, 0);
+  UNSIGNED_LONGLONGS_EQUAL(hal::kDefaultMaxSkewNs, config.screen.max_skew_ns);
   CHECK_TEXT(ok(validate_daemon_config(config, false, error)), error.c_str());
 }
 
@@ -177,6 +180,10 @@ TEST(DaemonConfig, ValuesOutOfRangeAreNamed) {
   STRCMP_CONTAINS("initial_pose: must be a list of 9 numbers", error.c_str());
   CHECK(!ok(load_text("version: 1\nhealth:\n  stall_timeout_ms: fast\n", config, error)));
   STRCMP_CONTAINS("health.stall_timeout_ms: must be an integer", error.c_str());
+  CHECK(!ok(load_text("version: 1\nhealth:\n  min_image_structure: 1.5\n", config, error)));
+  STRCMP_CONTAINS("health.min_image_structure", error.c_str());
+  CHECK(!ok(load_text("version: 1\nhealth:\n  max_skew_ms: 0\n", config, error)));
+  STRCMP_CONTAINS("health.max_skew_ms", error.c_str());
   CHECK(!ok(load_text("version: 1\nfile:\n  faults:\n    - {kind: melt}\n", config, error)));
   STRCMP_CONTAINS("file.faults[0].kind", error.c_str());
   CHECK(!ok(load_text("version: 2\n", config, error)));

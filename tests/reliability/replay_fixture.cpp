@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "file/file_capture.hpp"
-#include "moccd/hal/frozen_frame.hpp"
+#include "moccd/hal/camera_screen.hpp"
 #include "moccd/io/rig_io.hpp"
 #include "moccd/io/sequence.hpp"
 #include "silhouette_sequences.hpp"
@@ -108,11 +108,19 @@ const std::string& replay_dir() {
   return folder().dir();
 }
 
+hal::CameraScreenConfig replay_screen_config() {
+  hal::CameraScreenConfig config;
+  if (std::getenv("MOCCD_RELIABILITY_NO_FREEZE_DETECTOR") != nullptr) config.detect_frozen = false;
+  if (std::getenv("MOCCD_RELIABILITY_NO_STRUCTURE_CHECK") != nullptr) config.min_tile_correlation = 0;
+  // A tolerance beyond any timestamp: every present camera is kept.
+  if (std::getenv("MOCCD_RELIABILITY_NO_SKEW_CHECK") != nullptr) config.max_skew_ns = UINT64_MAX;
+  return config;
+}
+
 void run_replay(const hal::FaultPlan& faults, const TrackerConfig& config, ReplayRun& run,
-                bool detect_frozen) {
+                const hal::CameraScreenConfig& screen_config) {
   run = ReplayRun{};
-  if (std::getenv("MOCCD_RELIABILITY_NO_FREEZE_DETECTOR") != nullptr) detect_frozen = false;
-  hal::FrozenFrameDetector frozen;
+  hal::CameraScreen screen(screen_config);
   hal::FileCaptureConfig capture_config;
   capture_config.sequence_dir = replay_dir();
   capture_config.faults = faults;
@@ -125,6 +133,7 @@ void run_replay(const hal::FaultPlan& faults, const TrackerConfig& config, Repla
   if (!ok(run.start)) return;
   run.start = capture.start();
   if (!ok(run.start)) return;
+  hal::ScreenedSet screened;
   for (;;) {
     const hal::FrameSet* set = nullptr;
     const Status s = capture.acquire(&set, 1000);
@@ -132,22 +141,17 @@ void run_replay(const hal::FaultPlan& faults, const TrackerConfig& config, Repla
       if (set != nullptr) capture.release(set);
       break;
     }
-    // As the daemon's pipeline: a camera that is not present gives an invalid view; and a
-    // camera that repeats its last image is frozen, its stale image left out.
-    ImageView images[capacity::kMaxCameras];
+    // As the daemon's pipeline: a camera that is not present gives an invalid view, and the
+    // camera screen leaves out the cameras exposed apart, frozen or without structure.
     FrameRecord& r = run.records[run.frames++];
-    for (int c = 0; c < set->camera_count && c < capacity::kMaxCameras; ++c) {
-      const ImageView image = set->cameras[c].present ? set->cameras[c].image : ImageView{};
-      if (detect_frozen && frozen.repeated(c, image)) {
-        ++r.frozen;
-        continue;
-      }
-      if (!image.valid()) continue;
-      images[c] = image;
-      ++r.present;
-    }
+    screen.screen(*set, screened);
+    r.present = screened.kept;
+    r.frozen = screened.frozen;
+    r.skewed = screened.skewed;
+    r.unstructured = screened.unstructured;
+    const ImageView* images = screened.images;
     TrackOutput out;
-    tracker.step(set->frame_index, set->timestamp_ns, images, out);
+    tracker.step(set->frame_index, screened.timestamp_ns, images, out);
     r.frame_index = set->frame_index;
     r.timestamp_ns = set->timestamp_ns;
     r.skew_ns = set->skew_ns;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "file/fault_plan.hpp"
+#include "moccd/hal/camera_screen.hpp"
 #include "moccd/limb_model.hpp"
 #include "moccd/rig.hpp"
 #include "moccd/track_output.hpp"
@@ -37,12 +38,14 @@ struct FrameRecord {
   std::uint64_t frame_index = 0;
   std::uint64_t timestamp_ns = 0;
   std::int64_t skew_ns = 0;
-  int present = 0;  // cameras the file HAL delivered
+  int present = 0;  // cameras the file HAL delivered and the camera screen kept
   TrackState state = TrackState::kLost;
   bool pose_valid = false;
   std::uint8_t camera_mask = 0;
   std::uint8_t cameras_used = 0;
-  int frozen = 0;    // cameras whose image repeated their previous one (left out)
+  int frozen = 0;        // cameras whose image repeated their previous one (left out)
+  int skewed = 0;        // cameras stamped apart from the others (left out)
+  int unstructured = 0;  // cameras whose image had no spatial structure (left out)
   double error = 0;  // largest of the p1, p2, p3 distances to the truth (m)
   Phi phi = Phi::Zero();
 };
@@ -60,11 +63,16 @@ struct ReplayRun {
 bool light_tracker();
 TrackerConfig replay_config();
 
-// Replays replay_dir() with `faults` through FileCapture into a Tracker with `config`. A camera
-// whose image repeats its previous one is left out (hal::FrozenFrameDetector) unless
-// detect_frozen is false or the environment has MOCCD_RELIABILITY_NO_FREEZE_DETECTOR set.
+// The camera screen of the replays: the defaults of hal::CameraScreenConfig (as the daemon's), with
+// each check switched off by the environment to show the tracker without it:
+// MOCCD_RELIABILITY_NO_FREEZE_DETECTOR, MOCCD_RELIABILITY_NO_STRUCTURE_CHECK,
+// MOCCD_RELIABILITY_NO_SKEW_CHECK.
+hal::CameraScreenConfig replay_screen_config();
+
+// Replays replay_dir() with `faults` through FileCapture and the camera screen into a Tracker
+// with `config`; the tracker's time is the screened set's.
 void run_replay(const hal::FaultPlan& faults, const TrackerConfig& config, ReplayRun& run,
-                bool detect_frozen = true);
+                const hal::CameraScreenConfig& screen_config = replay_screen_config());
 
 }  // namespace test
 }  // namespace moccd

@@ -3,7 +3,9 @@
 // image for frames 10..21, the tracker runs on the pipeline's tracking thread, and the test reads
 // the authenticated stream on 127.0.0.1 as the controller would. A repeated image must be taken
 // for a missing camera: never a tracking state on stale images, lost with no valid pose when every
-// camera is frozen, tracking again once the images move.
+// camera is frozen, tracking again once the images move. Group DaemonCameraScreen: the same for
+// the screen's other two checks, one camera of noise and one camera stamped 30 ms late (frames
+// 10..15): degraded with a valid pose, that camera out of the mask, counted by the pipeline.
 #include <time.h>
 
 #include <cstdint>
@@ -82,8 +84,8 @@ struct FrozenRun {
   PipelineSnapshot snapshot;
 };
 
-// Replays the sequence through the daemon's pipeline with `camera` (-1: all) frozen.
-void run_frozen(int camera, FrozenRun& run) {
+// Replays the sequence through the daemon's pipeline with the file HAL injecting `fault`.
+void run_fault(const hal::FaultEvent& fault, FrozenRun& run) {
   std::unique_ptr<DaemonConfig> config(new DaemonConfig);
   config->hal = HalKind::kFile;
   config->pacing = Pacing::kLockstep;
@@ -92,12 +94,7 @@ void run_frozen(int camera, FrozenRun& run) {
   std::snprintf(config->destination, sizeof config->destination, "127.0.0.1:%d", run.controller.receiver.port());
   hal::FileCaptureConfig file;
   file.sequence_dir = replay_dir();
-  hal::FaultEvent freeze;
-  freeze.kind = hal::FaultKind::kFreeze;
-  freeze.camera = camera;
-  freeze.first_frame = kFreezeFirst;
-  freeze.last_frame = kFreezeLast;
-  CHECK_TRUE(file.faults.add(freeze));
+  CHECK_TRUE(file.faults.add(fault));
   hal::FileCapture source(file);
   CHECK_TEXT(ok(source.init_status()), source.last_error().c_str());
   // make_unique: the Pipeline is over-aligned (see tests/daemon/test_daemon_pipeline.cpp).
@@ -116,8 +113,19 @@ void run_frozen(int camera, FrozenRun& run) {
   run.snapshot = pipeline->snapshot();
 }
 
-// What holds for every run: each frame published once, tracking before the freeze and after it.
-void check_common(const FrozenRun& run) {
+// Replays the sequence through the daemon's pipeline with `camera` (-1: all) frozen.
+void run_frozen(int camera, FrozenRun& run) {
+  hal::FaultEvent freeze;
+  freeze.kind = hal::FaultKind::kFreeze;
+  freeze.camera = camera;
+  freeze.first_frame = kFreezeFirst;
+  freeze.last_frame = kFreezeLast;
+  run_fault(freeze, run);
+}
+
+// What holds for every run: each frame published once, tracking up to frame `good_until` (the
+// last good one) and again from kRecovery frames after `fault_last`.
+void check_common(const FrozenRun& run, int good_until = kFreezeFirst, int fault_last = kFreezeLast) {
   const Controller& c = run.controller;
   UNSIGNED_LONGLONGS_EQUAL(kReplayFrames, run.snapshot.frames_tracked);
   UNSIGNED_LONGLONGS_EQUAL(0, run.snapshot.frames_dropped);
@@ -130,10 +138,10 @@ void check_common(const FrozenRun& run) {
     if (c.frames[f].state == static_cast<std::uint8_t>(TrackState::kLost)) CHECK_FALSE(c.frames[f].pose_valid);
   }
   // Frame 10 is still a fresh image; the replay tracks from frame 2 on (test_faults.cpp).
-  for (int f = 2; f <= kFreezeFirst; ++f)
+  for (int f = 2; f <= good_until; ++f)
     LONGS_EQUAL_TEXT(0, c.frames[f].state, ("state before the freeze, frame " + std::to_string(f)).c_str());
   // The images move again from frame 22: tracking within kRecovery frames, and it stays.
-  for (int f = kFreezeLast + 1 + kRecovery; f < kReplayFrames; ++f)
+  for (int f = fault_last + 1 + kRecovery; f < kReplayFrames; ++f)
     LONGS_EQUAL_TEXT(0, c.frames[f].state, ("state after the freeze, frame " + std::to_string(f)).c_str());
 }
 
@@ -174,6 +182,56 @@ TEST(DaemonFrozenCamera, EveryCameraFrozenIsLostWithoutAValidPose) {
     LONGS_EQUAL_TEXT(0, c.frames[f].camera_mask, where.c_str());
   }
   UNSIGNED_LONGLONGS_EQUAL(3 * (kFreezeLast - kFreezeFirst), run.snapshot.frozen_images);
+}
+
+TEST_GROUP(DaemonCameraScreen) {
+  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
+  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+};
+
+namespace {
+
+constexpr int kFaultFirst = 10, kFaultLast = 15;
+
+// Camera `camera` is left out of frames kFaultFirst..kFaultLast: degraded, valid, not in the mask.
+void check_left_out(const FrozenRun& run, int camera) {
+  check_common(run, kFaultFirst - 1, kFaultLast);
+  const Controller& c = run.controller;
+  for (int f = kFaultFirst; f <= kFaultLast; ++f) {
+    const std::string where = "frame " + std::to_string(f);
+    LONGS_EQUAL_TEXT(static_cast<int>(TrackState::kDegraded), c.frames[f].state, where.c_str());
+    CHECK_TEXT(c.frames[f].pose_valid, where.c_str());
+    LONGS_EQUAL_TEXT(0, c.frames[f].camera_mask & (1u << camera), where.c_str());
+  }
+}
+
+}  // namespace
+
+TEST(DaemonCameraScreen, ACameraOfNoiseIsLeftOut) {
+  hal::FaultEvent noise;
+  noise.kind = hal::FaultKind::kNoise;
+  noise.camera = 2;
+  noise.first_frame = kFaultFirst;
+  noise.last_frame = kFaultLast;
+  FrozenRun run;
+  run_fault(noise, run);
+  check_left_out(run, 2);
+  UNSIGNED_LONGLONGS_EQUAL(kFaultLast - kFaultFirst + 1, run.snapshot.unstructured_images);
+  UNSIGNED_LONGLONGS_EQUAL(0, run.snapshot.skewed_images + run.snapshot.frozen_images);
+}
+
+TEST(DaemonCameraScreen, ACameraStampedApartIsLeftOut) {
+  hal::FaultEvent skew;
+  skew.kind = hal::FaultKind::kTimestampOffset;
+  skew.camera = 1;
+  skew.first_frame = kFaultFirst;
+  skew.last_frame = kFaultLast;
+  skew.value = 30000000;  // 30 ms, beyond the default 20 ms
+  FrozenRun run;
+  run_fault(skew, run);
+  check_left_out(run, 1);
+  UNSIGNED_LONGLONGS_EQUAL(kFaultLast - kFaultFirst + 1, run.snapshot.skewed_images);
+  UNSIGNED_LONGLONGS_EQUAL(0, run.snapshot.unstructured_images + run.snapshot.frozen_images);
 }
 
 #endif  // MOCCD_SANITIZE

@@ -5,6 +5,7 @@
 // input recovers, and no pose is reported valid that is off. Each test records its measured outcome
 // for the table in docs/reliability.md (fault_table.hpp).
 #include <cfenv>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 
@@ -36,7 +37,6 @@ enum class Expect {
   kLose,           // nothing usable: lost, no valid pose
   kDegradeOrLose,  // leaves tracking; a valid pose, if any, must be right
   kDegradeWhereMissing,  // frames that lack a camera are degraded with a valid pose
-  kSafeOnly,       // only the safety checks: no valid pose that is off (see the findings)
 };
 
 const char* expect_text(Expect e) {
@@ -46,7 +46,6 @@ const char* expect_text(Expect e) {
     case Expect::kLose: return "lost, no valid pose";
     case Expect::kDegradeOrLose: return "degraded or lost";
     case Expect::kDegradeWhereMissing: return "degraded where a frame is missing";
-    case Expect::kSafeOnly: return "no wrong valid pose (state not asserted)";
   }
   return "";
 }
@@ -95,9 +94,9 @@ void run_case(const FaultCase& c) {
     const FrameRecord& r = run.records[f];
     if (verbose()) {
       std::fprintf(stderr,
-                   "%s frame %2d: present %d frozen %d state %-8s valid %d mask %u used %u error %6.1f mm "
-                   "skew %lld us\n",
-                   c.name, f, r.present, r.frozen, track_state_name(r.state), r.pose_valid ? 1 : 0,
+                   "%s frame %2d: kept %d frozen %d skewed %d unstructured %d state %-8s valid %d mask %u "
+                   "used %u error %6.1f mm skew %lld us\n",
+                   c.name, f, r.present, r.frozen, r.skewed, r.unstructured, track_state_name(r.state), r.pose_valid ? 1 : 0,
                    r.camera_mask, r.cameras_used, r.error * 1000, static_cast<long long>(r.skew_ns / 1000));
     }
     LONGS_EQUAL(f, static_cast<long>(r.frame_index));
@@ -111,10 +110,21 @@ void run_case(const FaultCase& c) {
       if (r.error > wrong_pose()) ++o.wrong_valid;
     }
     const bool in_window = f >= c.first && f <= last;
-    // A camera stamped apart from the others: the set reports the skew (what a pairing stage
-    // would act on; see docs/reliability.md).
+    // The camera screen leaves nothing out of a good frame set.
+    if (!in_window) {
+      LONGS_EQUAL_TEXT(0, r.skewed, "a camera of a good set left out as skewed");
+      LONGS_EQUAL_TEXT(0, r.unstructured, "a camera of a good set left out as without structure");
+    }
+    // A camera stamped apart from the others: the set reports the skew, and the camera screen
+    // leaves that camera out where the skew is beyond its tolerance.
     if (c.kind == hal::FaultKind::kTimestampOffset && c.camera >= 0) {
       LONGS_EQUAL(in_window ? std::llabs(c.value) : 0, std::llabs(r.skew_ns));
+      const bool beyond = static_cast<std::uint64_t>(std::llabs(c.value)) > replay_screen_config().max_skew_ns;
+      LONGS_EQUAL(in_window && beyond ? 1 : 0, r.skewed);
+    }
+    // A camera of noise: the screen finds no structure in it and leaves it out.
+    if (c.kind == hal::FaultKind::kNoise && in_window && replay_screen_config().min_tile_correlation > 0) {
+      LONGS_EQUAL(c.camera < 0 ? 3 : 1, r.unstructured);
     }
     if (in_window) {
       if (o.reaction < 0 && r.state != TrackState::kTracking) o.reaction = f - c.first;
@@ -130,8 +140,6 @@ void run_case(const FaultCase& c) {
   switch (c.expect) {
     case Expect::kTrackOn:
       LONGS_EQUAL_TEXT(o.window_frames, o.valid_in_window, "a valid pose in every frame of the fault");
-      break;
-    case Expect::kSafeOnly:
       break;
     case Expect::kDegradeWhereMissing: {
       int missing = 0;
@@ -233,7 +241,7 @@ TEST(FaultsCorruptImages, AllNoise) {
 
 TEST(FaultsCorruptImages, OneCameraNoise) {
   run_case({10, "noise_one", "camera 2 uniform noise", FaultKind::kNoise, 2, kFirst, kLast, 0, 1.0,
-            Expect::kSafeOnly, 0, 3});
+            Expect::kDegrade, 0, 3});
 }
 
 TEST(FaultsCorruptImages, AllStripes) {
@@ -248,7 +256,7 @@ TEST(FaultsTimingAndFreeze, TimestampsOutOfOrder) {
 
 TEST(FaultsTimingAndFreeze, TimestampSkewBeyondPairingTolerance) {
   run_case({13, "timestamp_skew", "camera 1 stamped 30 ms late", FaultKind::kTimestampOffset, 1, kFirst,
-            kLast, 30000000, 1.0, Expect::kTrackOn, 0, 0});
+            kLast, 30000000, 1.0, Expect::kDegrade, 0, 3});
 }
 
 TEST(FaultsTimingAndFreeze, OneCameraFrozen) {

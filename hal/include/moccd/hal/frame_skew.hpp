@@ -1,0 +1,32 @@
+// Which cameras of a frame set were exposed at (nearly) the same time. The tracker fuses a set's
+// images as one instant; a camera stamped apart from the others by more than the tolerance saw the
+// limb somewhere else, and fusing it would pull the fit between two poses while the state claims
+// full confidence. Such a camera is left out of the set like a missing one (the state degrades);
+// the rest keep the pose valid.
+#pragma once
+
+#include <cstdint>
+
+#include "moccd/hal/capture.hpp"
+
+namespace moccd {
+namespace hal {
+
+// Default tolerance: 20 ms, half the frame interval at 25 fps. The V4L2 and libcamera backends
+// pair frames within half a frame interval by default, so at 25 fps and above this never leaves
+// out a camera their default pairing accepted; it catches a source that does not pair (the file
+// HAL) or a pairing tolerance configured wider.
+inline constexpr std::uint64_t kDefaultMaxSkewNs = 20000000;
+
+struct SimultaneousCameras {
+  std::uint32_t mask = 0;          // present cameras within the tolerance of each other
+  std::uint64_t timestamp_ns = 0;  // the earliest timestamp among them (0: none present)
+};
+
+// The largest group of present cameras whose timestamps lie within `max_skew_ns` of each other
+// (a window starting at one camera's timestamp); of equal groups, the earliest. A set within the
+// tolerance keeps every present camera.
+SimultaneousCameras simultaneous_cameras(const FrameSet& set, std::uint64_t max_skew_ns);
+
+}  // namespace hal
+}  // namespace moccd
