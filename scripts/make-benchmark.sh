@@ -2,11 +2,14 @@
 # Renders the benchmark suite with moccd-render: one folder per sequence in the shared format
 # (docs: dataset-format.md), each with a contact sheet (contact_sheet.png).
 #
-# Usage: scripts/make-benchmark.sh [--short|--validation] [--labels] [OUT_DIR]
+# Usage: scripts/make-benchmark.sh [--short|--validation|--occlusion] [--labels] [OUT_DIR]
 #   (default)  the standard suite: 14 sequences x 120 image triples, into out/benchmark
 #   --short    the CI suite: 3 sequences x 30 triples, into out/benchmark-short
 #   --validation  held-out suite: the standard entries with other seeds, 14 x 80, into
 #              out/benchmark-validation (check a change on scenes it was not chosen on)
+#   --occlusion  the safety-figure suite: 4 x 120 triples, a pole crossing in front of the limb
+#              (o01, o02) or the person leaving the view and coming back (o03, o04), into
+#              out/benchmark-occlusion
 #   --labels   also write label masks (labels/camN/NNNNNN.pgm)
 #   OUT_DIR    where to write instead of the default
 # A sequence already complete in OUT_DIR (its completion marker and its last frame of every
@@ -16,7 +19,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; }
 
 suite=standard
 out=""
@@ -25,6 +28,7 @@ for arg in "$@"; do
   case "$arg" in
     --short) suite=short ;;
     --validation) suite=validation ;;
+    --occlusion) suite=occlusion ;;
     --labels) extra+=(--labels) ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "make-benchmark: unknown option $arg" >&2; usage >&2; exit 2 ;;
@@ -35,6 +39,7 @@ if [ -z "$out" ]; then
   out=out/benchmark
   [ "$suite" = short ] && out=out/benchmark-short
   [ "$suite" = validation ] && out=out/benchmark-validation
+  [ "$suite" = occlusion ] && out=out/benchmark-occlusion
 fi
 
 renderer=${MOCCD_RENDER:-build/host/src/tools/moccd-render/moccd-render}

@@ -80,6 +80,29 @@ std::vector<SequenceSpec> validation_suite() {
   return suite;
 }
 
+std::vector<SequenceSpec> occlusion_suite() {
+  struct Occlusion {
+    Entry entry;
+    bool occluder;
+  };
+  const Occlusion entries[] = {
+      {{"o01_lateral_fist_occluded", M::kLateral, C::kFist, 0, 1.10}, true},
+      {{"o02_screw_wrench_occluded", M::kScrew, C::kWrench, 2, 1.40}, true},
+      {{"o03_depth_cup_leaves_view", M::kDepth, C::kCup, 1, 0.95}, false},
+      {{"o04_pointing_outstretched_leaves_view", M::kPointing, C::kOutstretched, 3, 1.30}, false},
+  };
+  std::vector<SequenceSpec> suite;
+  int i = 0;
+  for (const Occlusion& o : entries) {
+    SequenceSpec s = spec_of(o.entry, ++i, 120);
+    s.seed = 3000 + static_cast<std::uint64_t>(i);
+    s.occluder = o.occluder;
+    s.leave_view = !o.occluder;
+    suite.push_back(s);
+  }
+  return suite;
+}
+
 bool suite_by_name(const std::string& name, std::vector<SequenceSpec>* suite) {
   if (name == "standard") {
     *suite = standard_suite();
@@ -87,6 +110,8 @@ bool suite_by_name(const std::string& name, std::vector<SequenceSpec>* suite) {
     *suite = short_suite();
   } else if (name == "validation") {
     *suite = validation_suite();
+  } else if (name == "occlusion") {
+    *suite = occlusion_suite();
   } else {
     return false;
   }

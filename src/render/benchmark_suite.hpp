@@ -18,7 +18,13 @@ std::vector<SequenceSpec> short_suite();
 // checked on scenes it was not chosen on.
 std::vector<SequenceSpec> validation_suite();
 
-// The suite called `name` ("standard", "short" or "validation"); false for any other name.
+// Sequences for the safety figure beyond the benchmark: 4 entries of 120 frames (other seeds), two
+// with a pole crossing in front of the limb (SequenceSpec::occluder), two in which the person
+// moves out of the view and back (SequenceSpec::leave_view), named o01 to o04.
+std::vector<SequenceSpec> occlusion_suite();
+
+// The suite called `name` ("standard", "short", "validation" or "occlusion"); false for any
+// other name.
 bool suite_by_name(const std::string& name, std::vector<SequenceSpec>* suite);
 
 }  // namespace render

@@ -46,6 +46,16 @@ double KeyTrack::at(double time) const {
   return keys_.back().second;
 }
 
+double leave_view_offset(double time, double duration, double distance) {
+  const double away = -(distance + 0.5);
+  KeyTrack track;
+  track.add(0.30 * duration, 0);
+  track.add(0.45 * duration, away);
+  track.add(0.60 * duration, away);
+  track.add(0.75 * duration, 0);
+  return track.at(time);
+}
+
 Motion::Motion(MotionKind kind, HandConfiguration configuration, double distance, double duration,
                std::uint64_t seed)
     : kind_(kind) {

@@ -32,6 +32,12 @@ class KeyTrack {
   std::vector<std::pair<double, double>> keys_;
 };
 
+// The sideways shift (metres, along -x) that carries the whole person out of the view and back,
+// for sequences in which the limb leaves the view: 0 until 30 % of the sequence, a minimum-jerk
+// stroke to distance + 0.5 m by 45 % (the hand then beyond 45 degrees off the axis, outside every
+// rig preset's view), held to 60 %, back to 0 by 75 %.
+double leave_view_offset(double time, double duration, double distance);
+
 class Motion {
  public:
   // duration in seconds; the elbow is placed at depth `distance` (the sequence later shifts it so

@@ -17,6 +17,7 @@
 #include "moccd/angles.hpp"
 #include "moccd/io/rig_io.hpp"
 #include "moccd/io/sequence.hpp"
+#include "render/occluder.hpp"
 #include "render/persons.hpp"
 #include "render/pgm_writer.hpp"
 #include "render/random.hpp"
@@ -114,6 +115,11 @@ Status render_sequence(const SequenceSpec& spec, const std::string& dir_in, cons
     }
     for (ActorPose& pose : poses) pose.elbow.z() += spec.distance - mean_distance;
   }
+  // Leaving the view: the sideways shift comes on top, after the depth is set from the motion.
+  const double duration = spec.frames / spec.fps;
+  auto leave_offset = [&](double time) { return spec.leave_view ? leave_view_offset(time, duration, spec.distance) : 0.0; };
+  for (int f = 0; f < spec.frames; ++f) poses[static_cast<std::size_t>(f)].elbow.x() += leave_offset(f / spec.fps);
+  const Occluder occluder = make_occluder(spec.distance, duration);
 
   // Files that describe the sequence.
   if (!make_dir(dir, error)) return Status::kIoError;
@@ -238,6 +244,7 @@ Status render_sequence(const SequenceSpec& spec, const std::string& dir_in, cons
           pose = motion.pose(frame / spec.fps + dt);
           pose.elbow.z() = poses[static_cast<std::size_t>(frame)].elbow.z() +
                            (pose.elbow.z() - motion.pose(frame / spec.fps).elbow.z());
+          pose.elbow.x() += leave_offset(frame / spec.fps + dt);
         }
         actor.set_pose(pose);
         const PixelBox b = actor_box(actor, camera);
@@ -253,6 +260,13 @@ Status render_sequence(const SequenceSpec& spec, const std::string& dir_in, cons
         box = PixelBox{std::min(box.x0, b.x0), std::min(box.y0, b.y0), std::max(box.x1, b.x1), std::max(box.y1, b.y1)};
       }
       if (spec.motion_blur > 1) composite = std::move(accumulated);
+      if (spec.occluder) {
+        // The pole at the frame time, over limb and scene (it is nearer than both).
+        const PixelBox b = paint_occluder(occluder, frame / spec.fps, *v.rays, light, composite,
+                                          spec.labels ? &labels : nullptr);
+        if (!b.empty())
+          box = PixelBox{std::min(box.x0, b.x0), std::min(box.y0, b.y0), std::max(box.x1, b.x1), std::max(box.y1, b.y1)};
+      }
       Image lens = v.background_final;
       const int margin = static_cast<int>(std::ceil(3 * sensor.psf_sigma)) + 1;
       if (!box.empty()) {

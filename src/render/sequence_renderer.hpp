@@ -36,6 +36,8 @@ struct SequenceSpec {
   bool labels = false;         // also write label masks
   int threads = 2;
   std::string photo_dir;       // empty: default_photo_dir()
+  bool occluder = false;       // a pole crosses the view in front of the limb (occluder.hpp)
+  bool leave_view = false;     // the person moves out of the view and back (leave_view_offset)
 };
 
 // Nominal phi of a pose: angles from the points, radii from the actor (see Actor::radius_*).

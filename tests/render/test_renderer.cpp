@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -402,4 +403,101 @@ TEST(Renderer, ValidationSuiteIsTheStandardOneOnOtherScenes) {
     CHECK_TRUE(v.seed != s.seed);
     LONGS_EQUAL(80, v.frames);
   }
+}
+
+namespace {
+
+// Pixels of the limb (forearm, hand) in a label image.
+int limb_pixels(const cv::Mat& labels) {
+  int n = 0;
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) n += (labels.at<unsigned char>(y, x) == 3 || labels.at<unsigned char>(y, x) == 4);
+  return n;
+}
+
+int person_pixels(const cv::Mat& labels) { return cv::countNonZero(labels); }
+
+}  // namespace
+
+// The pole crosses in front of the limb: at mid-crossing (frame 2 of 4 at 4 fps: half the
+// sequence, the pole on the rig's axis) it hides part of the limb and only hides (no limb pixel
+// where there was none), and before the crossing (frame 0) the images are byte-identical to the
+// sequence without it.
+TEST(Renderer, APoleCrossesInFrontOfTheLimb) {
+  SequenceSpec spec = small_spec(HandConfiguration::kOutstretched, MotionKind::kLateral, 1, 1.0);
+  spec.frames = 4;
+  spec.rig = "mono";
+  const Rendered open = render_once("pole_off", spec, false);
+  spec.occluder = true;
+  const Rendered hidden = render_once("pole_on", spec, false);
+  CHECK_TRUE(open.ok && hidden.ok);
+  STRCMP_EQUAL(file_bytes(open.dir + "/cam0/000000.pgm").c_str(), file_bytes(hidden.dir + "/cam0/000000.pgm").c_str());
+  const cv::Mat a = cv::imread(open.dir + "/labels/cam0/000002.pgm", cv::IMREAD_UNCHANGED);
+  const cv::Mat b = cv::imread(hidden.dir + "/labels/cam0/000002.pgm", cv::IMREAD_UNCHANGED);
+  const int seen = limb_pixels(a), left = limb_pixels(b);
+  CHECK_TEXT(seen > 500, StringFromFormat("limb pixels without the pole: %d", seen).asCharString());
+  CHECK_TEXT(left < 0.9 * seen && left > 0, StringFromFormat("limb pixels %d -> %d", seen, left).asCharString());
+  for (int y = 0; y < a.rows; ++y)
+    for (int x = 0; x < a.cols; ++x)
+      if (b.at<unsigned char>(y, x) != 0) LONGS_EQUAL(a.at<unsigned char>(y, x), b.at<unsigned char>(y, x));
+  // The pole is a vertical band: the columns it covers at mid-height are covered on every row.
+  const cv::Mat image_a = cv::imread(open.dir + "/cam0/000002.pgm", cv::IMREAD_UNCHANGED);
+  const cv::Mat image_b = cv::imread(hidden.dir + "/cam0/000002.pgm", cv::IMREAD_UNCHANGED);
+  int x0 = image_a.cols, x1 = -1;
+  for (int x = 0; x < image_a.cols; ++x) {
+    bool column_differs = false;
+    for (int y = 0; y < image_a.rows; ++y) column_differs = column_differs || image_a.at<unsigned char>(y, x) != image_b.at<unsigned char>(y, x);
+    if (column_differs) {
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+    }
+  }
+  CHECK_TEXT(x1 - x0 > 10 && x1 - x0 < image_a.cols / 2, StringFromFormat("pole columns %d..%d", x0, x1).asCharString());
+  std::filesystem::remove_all(open.dir);
+  std::filesystem::remove_all(hidden.dir);
+}
+
+// The person leaves the view and comes back: 20 frames at 4 fps (5 s), away from 2.25 s to 3 s
+// (frames 9 to 12): no pixel of the person in those frames, the limb seen at the start and again
+// at the end, and the ground truth moved by the offset.
+TEST(Renderer, ThePersonLeavesTheViewAndComesBack) {
+  SequenceSpec spec = small_spec(HandConfiguration::kFist, MotionKind::kScrew, 0, 1.1);
+  spec.frames = 20;
+  spec.rig = "mono";
+  spec.leave_view = true;
+  const Rendered r = render_once("leave", spec, false);
+  CHECK_TRUE(r.ok);
+  std::vector<GroundTruthRow> truth;
+  std::string error;
+  CHECK_TRUE(moccd::ok(moccd::load_ground_truth(r.dir, truth, error)));
+  for (int f = 0; f < spec.frames; ++f) {
+    char name[64];
+    std::snprintf(name, sizeof name, "/labels/cam0/%06d.pgm", f);
+    const cv::Mat labels = cv::imread(r.dir + name, cv::IMREAD_UNCHANGED);
+    const std::string where = "frame " + std::to_string(f);
+    if (f >= 9 && f <= 12) {
+      LONGS_EQUAL_TEXT(0, person_pixels(labels), where.c_str());
+      CHECK_TEXT(truth[static_cast<std::size_t>(f)].points.p3.x() < -1.0, where.c_str());
+    }
+    if (f == 0 || f == spec.frames - 1) CHECK_TEXT(limb_pixels(labels) > 200, where.c_str());
+  }
+  DOUBLES_EQUAL(0.0, moccd::render::leave_view_offset(0.0, 5.0, 1.1), 0);
+  DOUBLES_EQUAL(-1.6, moccd::render::leave_view_offset(2.5, 5.0, 1.1), 1e-12);
+  DOUBLES_EQUAL(0.0, moccd::render::leave_view_offset(4.0, 5.0, 1.1), 0);
+  std::filesystem::remove_all(r.dir);
+}
+
+TEST(Renderer, OcclusionSuiteHasBothKinds) {
+  std::vector<SequenceSpec> suite;
+  CHECK_TRUE(suite_by_name("occlusion", &suite));
+  LONGS_EQUAL(4, suite.size());
+  int occluded = 0, leaving = 0;
+  for (const SequenceSpec& s : suite) {
+    CHECK_TRUE(s.occluder != s.leave_view);
+    occluded += s.occluder;
+    leaving += s.leave_view;
+    LONGS_EQUAL(120, s.frames);
+  }
+  LONGS_EQUAL(2, occluded);
+  LONGS_EQUAL(2, leaving);
 }

@@ -17,8 +17,8 @@ using moccd::render::SequenceSpec;
 
 void usage() {
   std::fprintf(stderr,
-      "usage: moccd-render --out DIR [--suite standard|short|validation --sequence NAME] [options]\n"
-      "       moccd-render --list [--suite standard|short|validation]\n"
+      "usage: moccd-render --out DIR [--suite standard|short|validation|occlusion --sequence NAME] [options]\n"
+      "       moccd-render --list [--suite standard|short|validation|occlusion]\n"
       "Renders one sequence into DIR: a suite entry (--suite, --sequence) or a custom one.\n"
       "  --configuration C   outstretched | fist | cup | wrench | pointing   (default fist)\n"
       "  --motion M          screw | depth | lateral | pointing              (default screw)\n"
@@ -31,6 +31,8 @@ void usage() {
       "  --bits B            8, 10, 12 or 16 bits per sample (default 8)\n"
       "  --labels            also write labels/camN/NNNNNN.pgm (0 scene, 1 torso, 2 upper arm,\n"
       "                      3 forearm, 4 hand, 5 held object)\n"
+      "  --occluder          a pole crosses the view in front of the limb (middle half)\n"
+      "  --leave-view        the person moves out of the view and back (30 to 75 %% of it)\n"
       "  --threads T         (default: hardware threads, at most 2)\n"
       "  --photos DIR        background photographs (default opencv-doc's examples/data)\n"
       "  --contact-sheet F   where to write the contact sheet (default DIR/contact_sheet.png)\n"
@@ -70,6 +72,10 @@ int main(int argc, char** argv) {
       list = true;
     } else if (a == "--labels") {
       spec.labels = true;
+    } else if (a == "--occluder") {
+      spec.occluder = true;
+    } else if (a == "--leave-view") {
+      spec.leave_view = true;
     } else if (a == "--no-contact-sheet") {
       sheet = false;
     } else if (a == "--out") {
@@ -92,7 +98,7 @@ int main(int argc, char** argv) {
   }
   std::vector<SequenceSpec> suite;
   if (!moccd::render::suite_by_name(suite_name, &suite)) {
-    std::fprintf(stderr, "moccd-render: unknown suite '%s' (standard, short, validation)\n", suite_name.c_str());
+    std::fprintf(stderr, "moccd-render: unknown suite '%s' (standard, short, validation, occlusion)\n", suite_name.c_str());
     return 2;
   }
   if (list) {
