@@ -80,11 +80,7 @@ const ReplayFolder& folder() {
   static const ReplayFolder instance;
   return instance;
 }
-#ifndef MOCCD_SANITIZE
 const bool kFolderMadeBeforeTests = !folder().dir().empty();
-#else
-const bool kFolderMadeBeforeTests = false;  // the replay tests are not built (see the header)
-#endif
 
 }  // namespace
 

@@ -58,8 +58,7 @@ struct ReplayRun {
 
 // The tracker configuration of the replays: the defaults, or with MOCCD_RELIABILITY_LIGHT set 16
 // contour samples per camera and at most 6 iterations (a third of the work; light_tracker() says
-// which). Sanitizer builds do not run the replays at all: rendering them alone takes over ten
-// minutes there (see docs/reliability.md).
+// which).
 bool light_tracker();
 TrackerConfig replay_config();
 

@@ -21,8 +21,6 @@
 #include <CppUTest/TestHarness.h>
 #include <CppUTest/MemoryLeakWarningPlugin.h>
 
-// As the fault tests: the replay is not rendered in sanitizer builds (docs/reliability.md).
-#ifndef MOCCD_SANITIZE
 
 using namespace moccd;
 using namespace moccd::daemon;
@@ -233,5 +231,3 @@ TEST(DaemonCameraScreen, ACameraStampedApartIsLeftOut) {
   UNSIGNED_LONGLONGS_EQUAL(kFaultLast - kFaultFirst + 1, run.snapshot.skewed_images);
   UNSIGNED_LONGLONGS_EQUAL(0, run.snapshot.unstructured_images + run.snapshot.frozen_images);
 }
-
-#endif  // MOCCD_SANITIZE

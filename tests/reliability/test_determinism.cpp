@@ -13,9 +13,6 @@
 
 #include <CppUTest/TestHarness.h>
 
-// The replays are too slow to render and track in sanitizer builds (over ten minutes for the
-// rendering alone); the fault paths run under the sanitizers in the fuzz targets and file HAL tests.
-#ifndef MOCCD_SANITIZE
 
 using namespace moccd;
 using namespace moccd::test;
@@ -127,5 +124,3 @@ TEST(Determinism, GoldenReplay) {
   if (std::getenv("MOCCD_RELIABILITY_VERBOSE") != nullptr)
     std::fprintf(stderr, "golden replay: largest difference %.3g\n", worst);
 }
-
-#endif  // MOCCD_SANITIZE

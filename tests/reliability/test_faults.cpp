@@ -14,9 +14,6 @@
 
 #include <CppUTest/TestHarness.h>
 
-// The replays are too slow to render and track in sanitizer builds (over ten minutes for the
-// rendering alone); the fault paths run under the sanitizers in the fuzz targets and file HAL tests.
-#ifndef MOCCD_SANITIZE
 
 using namespace moccd;
 using namespace moccd::test;
@@ -268,5 +265,3 @@ TEST(FaultsTimingAndFreeze, EveryCameraFrozen) {
   run_case({15, "freeze_all", "every camera repeats frame 10", FaultKind::kFreeze, -1, kFirst, kFirst + 11,
             0, 1.0, Expect::kLose, 1, 3});
 }
-
-#endif  // MOCCD_SANITIZE

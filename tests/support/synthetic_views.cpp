@@ -13,18 +13,24 @@ Mat4 pose_at(const Vec3& centre) {
   return T;
 }
 
-bool inside_polygon(const std::vector<Vec2>& polygon, double x, double y) {
-  bool inside = false;
+// The x positions where the even-odd ray test of a point on row y flips: a point (x, y) is inside
+// the polygon when an odd number of them lie beyond x. Sorted, so one row of subsamples needs one
+// pass over the edges instead of one per subsample (the same comparisons, the same result).
+void row_crossings(const std::vector<Vec2>& polygon, double y, std::vector<double>& crossings) {
+  crossings.clear();
   const std::size_t n = polygon.size();
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
     const Vec2& a = polygon[i];
     const Vec2& b = polygon[j];
-    if ((a.y() > y) != (b.y() > y)) {
-      const double cross_x = a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-      if (x < cross_x) inside = !inside;
-    }
+    if ((a.y() > y) != (b.y() > y)) crossings.push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
   }
-  return inside;
+  std::sort(crossings.begin(), crossings.end());
+}
+
+bool inside_row(const std::vector<double>& crossings, double x) {
+  const std::size_t beyond =
+      static_cast<std::size_t>(crossings.end() - std::upper_bound(crossings.begin(), crossings.end(), x));
+  return (beyond & 1u) != 0;
 }
 
 }  // namespace
@@ -88,14 +94,19 @@ void render_silhouettes(const Rig& rig, const PersonDimensions& person, const Ph
       y0 = std::min(y0, p.y());
       y1 = std::max(y1, p.y());
     }
+    std::vector<double> crossings[4];
     for (int y = 0; y < in.height; ++y) {
+      const bool row_in_box = polygon.size() > 2 && y >= y0 - 1 && y <= y1 + 1;
+      if (row_in_box) {
+        for (int sy = 0; sy < 4; ++sy) row_crossings(polygon, y - 0.375 + 0.25 * sy, crossings[sy]);
+      }
       for (int x = 0; x < in.width; ++x) {
         double coverage = 0;
-        if (polygon.size() > 2 && x >= x0 - 1 && x <= x1 + 1 && y >= y0 - 1 && y <= y1 + 1) {
+        if (row_in_box && x >= x0 - 1 && x <= x1 + 1) {
           // 4x4 supersampling: antialiased edges as a real lens and sensor give.
           for (int sy = 0; sy < 4; ++sy) {
             for (int sx = 0; sx < 4; ++sx) {
-              coverage += inside_polygon(polygon, x - 0.375 + 0.25 * sx, y - 0.375 + 0.25 * sy);
+              coverage += inside_row(crossings[sy], x - 0.375 + 0.25 * sx);
             }
           }
           coverage /= 16;
