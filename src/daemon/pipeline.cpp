@@ -345,14 +345,20 @@ PipelineSnapshot Pipeline::snapshot() const {
 void Pipeline::format_status(char* out, std::size_t size) const {
   const PipelineSnapshot s = snapshot();
   static const char* const kStates[] = {"tracking", "degraded", "lost"};
-  std::snprintf(out, size,
-                "frames=%" PRIu64 " tracked=%" PRIu64 " drops=%" PRIu64 " source_drops=%" PRIu64
-                " incomplete=%" PRIu64 " frozen=%" PRIu64 " skewed=%" PRIu64 " unstructured=%" PRIu64 " state=%s published=%" PRIu64
-                " alerts=%" PRIu64 " send_failures=%" PRIu64 " latency_ms p50=%.2f p99=%.2f max=%.2f",
-                s.frames_captured, s.frames_tracked, s.frames_dropped + s.pose_ring_drops,
-                s.source_dropped, s.incomplete_sets, s.frozen_images, s.skewed_images, s.unstructured_images, kStates[s.state > 2 ? 2 : s.state],
-                s.poses_published, s.alerts_sent, s.send_failures, s.latency.median_ms,
-                s.latency.p99_ms, s.latency.max_ms);
+  // Two calls: glibc formats more than a dozen conversions on a heap buffer (printf_positional,
+  // seen by the sanitizer build's heap counter), and this runs in the steady state.
+  const int n = std::snprintf(out, size,
+                              "frames=%" PRIu64 " tracked=%" PRIu64 " drops=%" PRIu64 " source_drops=%" PRIu64
+                              " incomplete=%" PRIu64 " frozen=%" PRIu64 " skewed=%" PRIu64 " unstructured=%" PRIu64,
+                              s.frames_captured, s.frames_tracked, s.frames_dropped + s.pose_ring_drops,
+                              s.source_dropped, s.incomplete_sets, s.frozen_images, s.skewed_images,
+                              s.unstructured_images);
+  if (n < 0 || static_cast<std::size_t>(n) >= size) return;
+  std::snprintf(out + n, size - static_cast<std::size_t>(n),
+                " state=%s published=%" PRIu64 " alerts=%" PRIu64 " send_failures=%" PRIu64
+                " latency_ms p50=%.2f p99=%.2f max=%.2f",
+                kStates[s.state > 2 ? 2 : s.state], s.poses_published, s.alerts_sent, s.send_failures,
+                s.latency.median_ms, s.latency.p99_ms, s.latency.max_ms);
 }
 
 }  // namespace daemon
