@@ -122,6 +122,9 @@ class Moccd {
                       bool with_cost);
   bool sample_normals(int camera, const ImageView& image, const PhiCov& cov, int* saturated,
                       int* sampled);
+  struct WindowWeights;  // below, with the storage
+  int half_window_of(Real sigma) const;
+  void compute_window_weights(Real sigma, WindowWeights& out) const;
   void local_statistics(int camera);
   void accumulate(int camera, bool with_cost, CameraTerms& terms);
   void assemble_normal_equations(const Rig& rig);
@@ -145,12 +148,26 @@ class Moccd {
   int half_window_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   float profile_[capacity::kMaxCameras][capacity::kMaxSamplePoints]
                 [capacity::kMaxPixelsPerNormal];
-  // Of the camera being evaluated, per sample point and pixel j = -h..h along the normal (at
-  // kMaxHalfWindow + j): the fuzzy assignment a = Phi(j / sigma) and its density, shared by
-  // local_statistics and accumulate.
+  // The weights of one window along a normal, which depend on its sigma alone (h follows from
+  // sigma): per pixel j = -h..h (at kMaxHalfWindow + j) the fuzzy assignment a = Phi(j / sigma),
+  // its density, and the pixel's weights in the statistics of the outer and the inner side.
+  // Shared by local_statistics and accumulate.
   static constexpr int kMaxHalfWindow = (capacity::kMaxPixelsPerNormal - 1) / 2;
-  PixelReal assignment_[capacity::kMaxSamplePoints][capacity::kMaxPixelsPerNormal];
-  PixelReal density_[capacity::kMaxSamplePoints][capacity::kMaxPixelsPerNormal];
+  struct WindowWeights {
+    Real sigma = 0;  // 0: not computed (sigma >= min_sigma_px > 0)
+    int h = 0;
+    PixelReal assignment[capacity::kMaxPixelsPerNormal];
+    PixelReal density[capacity::kMaxPixelsPerNormal];
+    PixelReal w_out[capacity::kMaxPixelsPerNormal];
+    PixelReal w_in[capacity::kMaxPixelsPerNormal];
+  };
+  // Most sample points of a fit share a sigma (over half of them sit at the clamp min_sigma_px once
+  // the covariance has contracted), so each distinct sigma is computed once: entries 0 and 1 are
+  // those of min_sigma_px and max_sigma_px, computed by configure(); the others belong to the
+  // camera being evaluated, and a sample point with the sigma of the one before shares its entry.
+  static constexpr int kFixedWindowWeights = 2;
+  WindowWeights window_weights_[kFixedWindowWeights + capacity::kMaxSamplePoints];
+  int weights_of_[capacity::kMaxSamplePoints];  // sample point -> entry of window_weights_
   Moments moments_[2][capacity::kMaxSamplePoints];
   SideStats stats_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   NormalSums normal_sums_[capacity::kMaxCameras][capacity::kMaxSamplePoints];

@@ -126,6 +126,8 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
   smoothing_reach_ = std::min(capacity::kMaxSamplePoints - 1,
                               scale > 0 ? static_cast<int>(std::ceil(3 * scale)) : 0);
   for (int i = 0; i <= smoothing_reach_; ++i) smoothing_kernel_[i] = scale > 0 ? std::exp(-i / scale) : 1;
+  compute_window_weights(params.min_sigma_px, window_weights_[0]);
+  compute_window_weights(params.max_sigma_px, window_weights_[1]);
   return limb_.configure(person, params.samples_per_camera, error);
 }
 
@@ -137,7 +139,6 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
   const Real inv_max = 1.0 / std::max<Real>(1, image.max_value);
   const PixelReal pixel_inv_max = static_cast<PixelReal>(inv_max);
   const float saturation = static_cast<float>(params_.saturation_level);
-  const Real reach = std::sqrt(2 * params_.gamma2);
   int saturated_here = 0;
   for (int k = 0; k < contour.sample_count; ++k) {
     const ContourSample& s = contour.samples[k];
@@ -148,9 +149,7 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
     if (!std::isfinite(variance)) return false;
     const Real sigma =
         std::clamp(std::sqrt(std::max<Real>(0, variance)), params_.min_sigma_px, params_.max_sigma_px);
-    const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
-    const int h = std::clamp(static_cast<int>(std::ceil(reach * sigma_hat / params_.pixel_step)),
-                             params_.min_half_window, params_.max_half_window);
+    const int h = half_window_of(sigma);
     sigma_[camera][k] = sigma;
     half_window_[camera][k] = h;
     float* profile = profile_[camera][k];
@@ -198,49 +197,80 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
   return true;
 }
 
-// Hanek's local statistics: for each sample point, weighted moments of the pixels confidently on
-// each side, smoothed along the curve, give a mean and a variance per side.
-void Moccd::local_statistics(int camera) {
-  const CameraContour& contour = contours_[camera];
-  const int n = contour.sample_count;
-  const Real cut = std::exp(-params_.gamma2);
+// Window half-length (pixels) for an uncertainty sigma along the normal: where Hanek's distance
+// weight reaches zero, sqrt(2 gamma2) sigma_hat, within the configured range.
+int Moccd::half_window_of(Real sigma) const {
+  const Real reach = std::sqrt(2 * params_.gamma2);
+  const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
+  return std::clamp(static_cast<int>(std::ceil(reach * sigma_hat / params_.pixel_step)),
+                    params_.min_half_window, params_.max_half_window);
+}
+
+// The per-pixel weights of a window with uncertainty sigma: Hanek's fuzzy assignment and the
+// distance weighting, which tell how much each pixel counts in each side's statistics.
+void Moccd::compute_window_weights(Real sigma, WindowWeights& out) const {
   const GaussianTable& table = gaussian_table();
+  const Real cut = std::exp(-params_.gamma2);
   const Real gamma1 = params_.gamma1;
   // The table's assignment is below 1/2 for d < 0, exactly 1/2 at d = 0 and above 1/2 for d > 0:
   // with gamma1 >= 1/2 (the default) a pixel weighs on the side it lies on only, and the pixel at
   // d = 0 on neither.
   const bool two_sided = gamma1 < 0.5;
+  const int h = half_window_of(sigma);
+  out.sigma = sigma;
+  out.h = h;
+  const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
+  const Real inv_sigma = 1.0 / sigma;
+  const Real inv_sigma_hat = 1.0 / sigma_hat;
+  PixelReal* assignment = out.assignment + kMaxHalfWindow;
+  PixelReal* density = out.density + kMaxHalfWindow;
+  PixelReal* w_out = out.w_out + kMaxHalfWindow;
+  PixelReal* w_in = out.w_in + kMaxHalfWindow;
+  for (int j = -h; j <= h; ++j) {
+    const Real d = j * params_.pixel_step;
+    Real a, a_density;
+    table.lookup(d * inv_sigma, &a, &a_density);
+    assignment[j] = static_cast<PixelReal>(a);
+    density[j] = static_cast<PixelReal>(a_density);
+    w_out[j] = w_in[j] = 0;
+    const Real distance_weight = table.bell(d * inv_sigma_hat) - cut;
+    if (distance_weight <= 0) continue;
+    if (two_sided || j > 0) w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1) * distance_weight);
+    if (two_sided || j < 0) w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1) * distance_weight);
+  }
+}
+
+// Hanek's local statistics: for each sample point, weighted moments of the pixels confidently on
+// each side, smoothed along the curve, give a mean and a variance per side.
+void Moccd::local_statistics(int camera) {
+  const CameraContour& contour = contours_[camera];
+  const int n = contour.sample_count;
+  const bool two_sided = params_.gamma1 < 0.5;  // see compute_window_weights
+  int next_entry = kFixedWindowWeights;
+  int last_entry = 0;
   for (int k = 0; k < n; ++k) {
     moments_[0][k] = Moments{0, 0, 0};
     moments_[1][k] = Moments{0, 0, 0};
+    weights_of_[k] = 0;
     const int h = half_window_[camera][k];
     if (h == 0) continue;
     const Real sigma = sigma_[camera][k];
-    const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
-    const Real inv_sigma = 1.0 / sigma;
-    const Real inv_sigma_hat = 1.0 / sigma_hat;
-    // a and its density are kept for accumulate(). `w_out` and `w_in` are a pixel's weights for
-    // the two sides.
-    PixelReal* assignment = assignment_[k] + kMaxHalfWindow;
-    PixelReal* density = density_[k] + kMaxHalfWindow;
-    PixelReal w_out_of[capacity::kMaxPixelsPerNormal];
-    PixelReal w_in_of[capacity::kMaxPixelsPerNormal];
-    PixelReal* w_out = w_out_of + kMaxHalfWindow;
-    PixelReal* w_in = w_in_of + kMaxHalfWindow;
-    for (int j = -h; j <= h; ++j) {
-      const Real d = j * params_.pixel_step;
-      Real a, a_density;
-      table.lookup(d * inv_sigma, &a, &a_density);
-      assignment[j] = static_cast<PixelReal>(a);
-      density[j] = static_cast<PixelReal>(a_density);
-      const Real distance_weight = table.bell(d * inv_sigma_hat) - cut;
-      if (distance_weight <= 0) {
-        w_out[j] = w_in[j] = 0;
-        continue;
-      }
-      if (two_sided || j > 0) w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1) * distance_weight);
-      if (two_sided || j < 0) w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1) * distance_weight);
+    int entry;
+    if (sigma == window_weights_[0].sigma) {
+      entry = 0;
+    } else if (sigma == window_weights_[1].sigma) {
+      entry = 1;
+    } else if (sigma == window_weights_[last_entry].sigma) {
+      entry = last_entry;
+    } else {
+      entry = next_entry++;
+      compute_window_weights(sigma, window_weights_[entry]);
     }
+    last_entry = entry;
+    weights_of_[k] = entry;
+    const WindowWeights& weights = window_weights_[entry];
+    const PixelReal* w_out = weights.w_out + kMaxHalfWindow;
+    const PixelReal* w_in = weights.w_in + kMaxHalfWindow;
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
     PixelReal out_w = 0, out_wi = 0, out_wii = 0, in_w = 0, in_wi = 0, in_wii = 0;
     if (!two_sided) {
@@ -312,8 +342,9 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
     const PixelReal var_out = static_cast<PixelReal>(st.var_out);
     const PixelReal var_in = static_cast<PixelReal>(st.var_in);
     const PixelReal contrast = static_cast<PixelReal>(st.mean_out - st.mean_in);
-    const PixelReal* assignment = assignment_[k] + kMaxHalfWindow;
-    const PixelReal* density = density_[k] + kMaxHalfWindow;
+    const WindowWeights& weights = window_weights_[weights_of_[k]];
+    const PixelReal* assignment = weights.assignment + kMaxHalfWindow;
+    const PixelReal* density = weights.density + kMaxHalfWindow;
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
     PixelReal information = 0, pull = 0, cost = 0;
     int pixels = 0;
