@@ -23,38 +23,69 @@ namespace {
 constexpr float kOutsideImage = -1.0f;
 constexpr float kSaturatedPixel = -2.0f;
 
-// Bilinear grey value at (x, y), normalised to 0..1, for a point known to lie in
-// [0, width - 1) x [0, height - 1): no bounds check, no clamping.
-inline float sample_bilinear_inside(const ImageView& image, Real x, Real y, PixelReal inv_max) {
-  const int x0 = static_cast<int>(x);
-  const int y0 = static_cast<int>(y);
-  const PixelReal fx = static_cast<PixelReal>(x - x0);
-  const PixelReal fy = static_cast<PixelReal>(y - y0);
-  const std::uint16_t* row0 = image.pixels + static_cast<std::size_t>(y0) * image.stride + x0;
-  const std::uint16_t* row1 = row0 + image.stride;
-  const PixelReal top = row0[0] + fx * static_cast<PixelReal>(row0[1] - row0[0]);
-  const PixelReal bottom = row1[0] + fx * static_cast<PixelReal>(row1[1] - row1[0]);
+// Bilinear grey value, normalised, from the four pixels around a point and the point's fractions
+// (fx, fy) beyond the first of them, in the arithmetic T.
+template <typename T>
+inline float bilinear(int p00, int p01, int p10, int p11, T fx, T fy, T inv_max) {
+  const T top = p00 + fx * static_cast<T>(p01 - p00);
+  const T bottom = p10 + fx * static_cast<T>(p11 - p10);
   return static_cast<float>((top + fy * (bottom - top)) * inv_max);
 }
 
-// Bilinear grey value at (x, y), normalised to 0..1; false outside the image.
+// Bilinear grey value at (x, y), normalised to 0..1; false outside the image. On the last row or
+// column a point is on the far edge of the cell before it.
 bool sample_bilinear(const ImageView& image, Real x, Real y, Real inv_max, float* out) {
   if (!(x >= 0) || !(y >= 0) || x > image.width - 1 || y > image.height - 1) return false;
-  int x0 = static_cast<int>(x);
-  int y0 = static_cast<int>(y);
-  if (x0 >= image.width - 1) x0 = image.width - 2;
-  if (y0 >= image.height - 1) y0 = image.height - 2;
-  const Real fx = x - x0;
-  const Real fy = y - y0;
+  const int x0 = std::min(static_cast<int>(x), image.width - 2);
+  const int y0 = std::min(static_cast<int>(y), image.height - 2);
   const std::uint16_t* row0 = image.pixels + static_cast<std::size_t>(y0) * image.stride + x0;
   const std::uint16_t* row1 = row0 + image.stride;
-  const Real top = row0[0] + fx * (row0[1] - row0[0]);
-  const Real bottom = row1[0] + fx * (row1[1] - row1[0]);
-  *out = static_cast<float>((top + fy * (bottom - top)) * inv_max);
+  *out = bilinear<Real>(row0[0], row0[1], row1[0], row1[1], x - x0, y - y0, inv_max);
   return true;
 }
 
-// True when (x, y) lies where sample_bilinear_inside may read: [0, width - 1) x [0, height - 1).
+// Samples count pixels of a normal through (px, py) along (nx, ny), at offsets (first + i) step,
+// every one of which lies where bilinear() reads inside the image ([0, width - 1) x
+// [0, height - 1), and the image small enough for int offsets): out[i] is the normalised grey
+// value, kSaturatedPixel where it is at or above saturation. Returns the number clipped. Three
+// passes, so that the compiler vectorises the first and the last (SSE2, NEON) while every pixel
+// gets the operations of bilinear() in its order: positions, the four pixels around each (a
+// gather, which stays scalar), the interpolation.
+int sample_inside(const ImageView& image, Real px, Real py, Real nx, Real ny, Real step, int first,
+                  int count, PixelReal inv_max, float saturation, float* out) {
+  constexpr int kMax = capacity::kMaxPixelsPerNormal;
+  const int stride = image.stride;
+  std::int32_t offset_of[kMax];
+  PixelReal fx[kMax], fy[kMax];
+  for (int i = 0; i < count; ++i) {
+    const Real offset = (first + i) * step;
+    const Real x = px + offset * nx;
+    const Real y = py + offset * ny;
+    const int x0 = static_cast<int>(x);
+    const int y0 = static_cast<int>(y);
+    fx[i] = static_cast<PixelReal>(x - x0);
+    fy[i] = static_cast<PixelReal>(y - y0);
+    offset_of[i] = y0 * stride + x0;
+  }
+  std::int32_t p00[kMax], p01[kMax], p10[kMax], p11[kMax];
+  for (int i = 0; i < count; ++i) {
+    const std::uint16_t* p = image.pixels + offset_of[i];
+    p00[i] = p[0];
+    p01[i] = p[1];
+    p10[i] = p[stride];
+    p11[i] = p[stride + 1];
+  }
+  int clipped = 0;
+  for (int i = 0; i < count; ++i) {
+    const float value = bilinear<PixelReal>(p00[i], p01[i], p10[i], p11[i], fx[i], fy[i], inv_max);
+    const bool at_limit = value >= saturation;
+    clipped += at_limit ? 1 : 0;
+    out[i] = at_limit ? kSaturatedPixel : value;
+  }
+  return clipped;
+}
+
+// True when (x, y) lies where sample_inside may read: [0, width - 1) x [0, height - 1).
 inline bool inside_for_bilinear(const ImageView& image, Real x, Real y) {
   return x >= 0 && y >= 0 && x < image.width - 1 && y < image.height - 1;
 }
@@ -139,6 +170,8 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
   const Real inv_max = 1.0 / std::max<Real>(1, image.max_value);
   const PixelReal pixel_inv_max = static_cast<PixelReal>(inv_max);
   const float saturation = static_cast<float>(params_.saturation_level);
+  const bool int_offsets = static_cast<long long>(image.stride) * image.height <=
+                           std::numeric_limits<std::int32_t>::max();
   int saturated_here = 0;
   for (int k = 0; k < contour.sample_count; ++k) {
     const ContourSample& s = contour.samples[k];
@@ -169,16 +202,10 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
     // The pixel positions are monotone in j (so are their rounded values): when both ends of the
     // rest of the normal lie inside, every pixel between does, and the loop needs no checks.
     const Real first = j * step, last = h * step;
-    if (inside_for_bilinear(image, px + first * nx, py + first * ny) &&
+    if (int_offsets && inside_for_bilinear(image, px + first * nx, py + first * ny) &&
         inside_for_bilinear(image, px + last * nx, py + last * ny)) {
-      for (; j <= h; ++j) {
-        const Real offset = j * step;
-        const float value =
-            sample_bilinear_inside(image, px + offset * nx, py + offset * ny, pixel_inv_max);
-        const bool clipped = value >= saturation;
-        saturated_here += clipped ? 1 : 0;
-        profile[j + h] = clipped ? kSaturatedPixel : value;
-      }
+      saturated_here += sample_inside(image, px, py, nx, ny, step, j, h - j + 1, pixel_inv_max,
+                                      saturation, profile + j + h);
     } else {
       for (; j <= h; ++j) {
         const Real offset = j * step;
