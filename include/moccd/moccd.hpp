@@ -64,7 +64,11 @@ struct MoccdResult {
   int saturated_pixels = 0;
 };
 
-class Moccd {
+// Cache-line aligned (and so a whole number of lines long): the tracker keeps its instances side by
+// side and runs them on different threads, and an instance's last bytes (the normal equations,
+// written for every sample point) must not share a line with the next one's first (its parameters,
+// read for every pixel).
+class alignas(64) Moccd {
  public:
   // Init only: validates the parameters and sizes the work. The person's lengths are fixed for a
   // track (paper: only forearm and hand lengths and a coarse pose are given).
