@@ -101,6 +101,17 @@ class Akima {
     return y_[i] + dx * (b_[i] + dx * (c_[i] + d_[i] * dx));
   }
 
+  // Value at x, and the value alone of the derivative d y / d x there: for a dual T the
+  // derivative's own derivatives are not computed (the contour needs the tangent, not its
+  // Jacobian). The slope is the value part of eval()'s derivative, bit for bit.
+  T eval_with_slope(const T& x, Real* slope) const {
+    const int i = interval(value_of(x));
+    const T dx = x - x_[i];
+    const Real dxv = value_of(dx);
+    *slope = value_of(b_[i]) + dxv * (2.0 * value_of(c_[i]) + 3.0 * value_of(d_[i]) * dxv);
+    return y_[i] + dx * (b_[i] + dx * (c_[i] + d_[i] * dx));
+  }
+
  private:
   T x_[MaxKnots];
   T y_[MaxKnots];

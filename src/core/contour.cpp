@@ -99,9 +99,9 @@ Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour&
     ContourSample& sample = out.samples[k];
     // Fixed relative position: s_k / S does not depend on phi.
     const D s_k = total * (static_cast<Real>(k) / (samples_ - 1));
-    D tx, ty;
-    const D x = curve_x.eval(s_k, &tx);
-    const D y = curve_y.eval(s_k, &ty);
+    Real tx, ty;
+    const D x = curve_x.eval_with_slope(s_k, &tx);
+    const D y = curve_y.eval_with_slope(s_k, &ty);
     sample.point = Vec2(x.v, y.v);
     sample.jacobian.row(0) = x.d.transpose();
     sample.jacobian.row(1) = y.d.transpose();
@@ -116,7 +116,7 @@ Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour&
       const Real t = std::clamp((s_k.v - s[i].v) / (s[i + 1].v - s[i].v), Real(0), Real(1));
       sample.width_px = (1 - t) * width_at(i) + t * width_at(i + 1);
     }
-    Vec2 tangent(tx.v, ty.v);
+    Vec2 tangent(tx, ty);
     if (!(tangent.norm() > 1e-9)) {
       // A stationary point of the cubic (possible only at a cusp of the control polygon): the
       // direction of the chord of its interval stands in for the tangent.
