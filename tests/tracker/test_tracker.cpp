@@ -138,7 +138,7 @@ void cover_hand(const Rig& rig, const PersonDimensions& person, const Phi& truth
 TEST(TrackerLoop, WeakFitsKeepThePoseValidOnlyForALimitedTime) {
   // Clean frames; the hand covered (the fits weaken and drift), with three blank frames in the
   // middle (the fits fail and the bank re-initialises); clean again.
-  const int first_covered = 5, first_blank = 18, first_clean = 23, frames = 28;
+  const int first_covered = 5, first_blank = 18, first_clean = 23, frames = 30;
   SilhouetteSequence seq(frames, screw_pose, 100);
   SyntheticViews blank;
   ViewStyle flat;
@@ -162,9 +162,14 @@ TEST(TrackerLoop, WeakFitsKeepThePoseValidOnlyForALimitedTime) {
     const double e = point_errors(out.phi, seq.truth[f], seq.person).max();
     const std::string where = "frame " + std::to_string(f) + " " + track_state_name(out.state) +
                               " confirmation " + std::to_string(out.confirmation);
-    if (f < first_covered || f >= first_clean + 2) {
+    if (f < first_covered) {
       CHECK_TEXT(out.state == TrackState::kTracking, where.c_str());
       CHECK_TEXT(e < 0.01, where.c_str());
+    } else if (f >= first_clean + 2) {
+      // Back on the limb two frames after the cover goes, within a centimetre two frames later
+      // (host and aarch64 round differently on the way).
+      CHECK_TEXT(out.state == TrackState::kTracking, where.c_str());
+      CHECK_TEXT(e < (f >= first_clean + 4 ? 0.01 : 0.03), where.c_str());
     } else if (f < first_covered + valid_weak_frames) {
       CHECK_TEXT(out.state == TrackState::kDegraded && out.pose_valid, where.c_str());
     } else if (f < first_clean) {
