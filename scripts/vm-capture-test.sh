@@ -219,6 +219,7 @@ output:
 health:
   stall_timeout_ms: 5000   # one emulated CPU tracks a frame in well over the board's 500 ms
   status_interval_ms: 200
+  max_skew_ms: 100         # vivid runs free (no trigger): half a period at 5 fps, as the pairing
 YAML
 }
 {
