@@ -41,7 +41,8 @@ struct TrackOutput {
   FitFailure failure = FitFailure::kNone;  // of the winner, or of the first filter when none won
   std::uint8_t camera_mask = 0;            // cameras that delivered an image this frame
   std::uint8_t cameras_used = 0;           // cameras the winning fit used
-  std::uint32_t bad_frames = 0;            // consecutive frames without a confirmed fit
+  std::uint32_t bad_frames = 0;            // consecutive frames without an acceptable fit; a weak
+                                           // fit lost past max_weak_seconds is not one of them
 };
 
 }  // namespace moccd

@@ -1,7 +1,7 @@
 // The tracking loop of paper section 4.2: N MOCCD instances, each started from the prediction of
 // its own Kalman filter (constant position, velocity or acceleration), the best measurement chosen
 // by Winner-Takes-All, and every filter updated with it. Around it, the firmware's honesty about
-// loss: a state per frame, no valid pose without a confirmed fit, and re-initialisation.
+// loss: a state per frame, no valid pose without an acceptable fit, and re-initialisation.
 //
 // step() runs the three phases in order. A caller with threads may instead call predict(), then
 // measure(i) for every instance in parallel (each instance owns all its storage), then conclude().
@@ -23,7 +23,8 @@ namespace moccd {
 
 enum class Reinitialisation : std::uint8_t {
   kCoarsePose,  // restart from the configured coarse initial pose (the person stands where told)
-  kLastGood,    // restart from the last confirmed pose (the person moved out and back)
+  kLastGood,    // restart from the last acceptable fit, the pose the filters last followed
+                // (the person moved out and back); it may be a weak fit past max_weak_seconds
 };
 
 struct TrackerConfig {
@@ -64,7 +65,7 @@ struct TrackerConfig {
   Real max_weak_seconds = 0.5;
 
   // While lost the filters coast on their predictions for coast_frames frames, then the bank is
-  // re-initialised from `reinitialisation` every frame until a fit is confirmed again.
+  // re-initialised from `reinitialisation` every frame until a fit is acceptable again.
   int coast_frames = 2;
   Reinitialisation reinitialisation = Reinitialisation::kLastGood;
 
@@ -122,7 +123,7 @@ class Tracker {
   Phi start_[capacity::kMaxFilters];  // where each MOCCD starts this frame
   PhiCov start_cov_[capacity::kMaxFilters];
 
-  Phi last_good_ = Phi::Zero();
+  Phi last_good_ = Phi::Zero();  // the last acceptable fit (see Reinitialisation::kLastGood)
   bool have_last_good_ = false;
   bool fresh_start_ = true;  // the filters were just (re)initialised: predict nothing this frame
   std::uint64_t last_timestamp_ns_ = 0;

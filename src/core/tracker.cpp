@@ -166,11 +166,11 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
     out.prediction_distance = distances[decision.winner];
   }
 
+  // degraded_confirmation <= tracking_confirmation (init checks it), so a strong fit is acceptable.
   const bool usable = decision.winner >= 0 && reported.usable();
-  const bool confirmed = usable && reported.confirmation >= config_.tracking_confirmation &&
-                         reported.cameras_used == enabled_cameras_;
   const bool acceptable = usable && reported.confirmation >= config_.degraded_confirmation;
-  const bool strong = acceptable && reported.confirmation >= config_.tracking_confirmation;
+  const bool strong = usable && reported.confirmation >= config_.tracking_confirmation;
+  const bool confirmed = strong && reported.cameras_used == enabled_cameras_;
   weak_seconds_ = strong ? 0 : weak_seconds_ + frame_interval_;
   const bool weak_too_long = acceptable && !strong && weak_seconds_ > config_.max_weak_seconds;
 
@@ -184,6 +184,8 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
     }
     fresh_start_ = false;
     bad_frames_ = 0;
+    // The pose the filters follow, weak fits past the limit included: restarting from the last
+    // strong fit instead changed the recognition by chance and gained nothing (docs/moccd.md).
     last_good_ = reported.mean;
     have_last_good_ = true;
     out.state = weak_too_long ? TrackState::kLost
@@ -192,7 +194,7 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
     out.pose_valid = !weak_too_long;
     fill_pose(reported.mean, reported.cov, out);
   } else {
-    // No confirmed fit: lost at once, no valid pose. The filters coast on their predictions for a
+    // No acceptable fit: lost at once, no valid pose. The filters coast on their predictions for a
     // few frames (a fast motion may have outrun one frame), then the bank starts over.
     ++bad_frames_;
     out.state = TrackState::kLost;

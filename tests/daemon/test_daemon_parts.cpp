@@ -192,6 +192,25 @@ TEST(DaemonConfig, ValuesOutOfRangeAreNamed) {
   STRCMP_CONTAINS("version", error.c_str());
 }
 
+TEST(DaemonConfig, TrackerLossKeysReachTheTracker) {
+  CHECK_TEXT(ok(load_text("version: 1\ntracker:\n  max_weak_seconds: 1.25\n  coast_frames: 4\n"
+                          "  reinitialisation: coarse_pose\n",
+                          config, error)),
+             error.c_str());
+  DOUBLES_EQUAL(1.25, config.tracker.max_weak_seconds, 0);
+  LONGS_EQUAL(4, config.tracker.coast_frames);
+  CHECK(config.tracker.reinitialisation == Reinitialisation::kCoarsePose);
+  // 0 is allowed: every weak fit is lost.
+  CHECK_TEXT(ok(load_text("version: 1\ntracker:\n  max_weak_seconds: 0\n", config, error)), error.c_str());
+  DOUBLES_EQUAL(0.0, config.tracker.max_weak_seconds, 0);
+  CHECK(!ok(load_text("version: 1\ntracker:\n  max_weak_seconds: 61\n", config, error)));
+  STRCMP_CONTAINS("tracker.max_weak_seconds", error.c_str());
+  CHECK(!ok(load_text("version: 1\ntracker:\n  max_weak_seconds: -0.1\n", config, error)));
+  STRCMP_CONTAINS("tracker.max_weak_seconds", error.c_str());
+  CHECK(!ok(load_text("version: 1\ntracker:\n  reinitialisation: last\n", config, error)));
+  STRCMP_CONTAINS("tracker.reinitialisation: must be last_good or coarse_pose", error.c_str());
+}
+
 TEST(DaemonConfig, RigFormats) {
   CHECK(ok(load_text("version: 1\nrig_format: opencv\nrig: [/c/a.yml, /c/b.yml]\nopencv_board_view: 3\n",
                      config, error)));
