@@ -108,10 +108,12 @@ void Pipeline::capture_loop() {
   std::uint64_t errors_seen = source_->stats().errors;
   while (!stop_.load(std::memory_order_acquire)) {
     release_returned();
-    // Lockstep: the next set is read only when the tracker has finished the previous one, so that
-    // the latency measured from acquisition is the pipeline's and not a wait in the ring.
+    // Lockstep: the next set is read only when the previous one's result has gone out, so that
+    // the latency measured from acquisition is the pipeline's and not a wait in the ring, and so
+    // that an alert raised on reading a set follows every earlier frame's datagram (when the
+    // tracker alone had finished, a loaded output thread was up to five datagrams behind the alert).
     if (lockstep_ && frames_captured_.load(std::memory_order_acquire) !=
-                        frames_tracked_.load(std::memory_order_acquire)) {
+                        poses_published_.load(std::memory_order_acquire)) {
       // The source is not asked while the tracker works, so its silence says nothing about the
       // cameras: a slow tracker is a tracking stall, not a camera lost.
       last_arrival_ns_.store(monotonic_ns(), std::memory_order_release);
@@ -292,7 +294,8 @@ void Pipeline::output_loop() {
       last_capture_ns_ = item.pose.capture_ns;
       publish(item.pose);
       latency_.record(item.pose.publish_ns - item.start_ns);
-      poses_published_.fetch_add(1, std::memory_order_relaxed);
+      poses_published_.fetch_add(1, std::memory_order_release);
+      if (lockstep_) space_signal_.notify();
       state_.store(item.pose.state, std::memory_order_relaxed);
       last_result_ns_ = item.pose.publish_ns;
     } else {

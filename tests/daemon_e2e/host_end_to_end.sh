@@ -150,7 +150,7 @@ alert_row=$(awk -F, '$8 == "camera_lost" { print NR - 1; exit }' "$work/dies.csv
 awk -F, -v row="$alert_row" 'NR - 1 == row && ($6 != "lost" || $7 != 0) { exit 1 }' "$work/dies.csv" \
   || fail "the camera_lost datagram does not say lost"
 frame_before=$(awk -F, -v row="$alert_row" 'NR - 1 == row { print $3 }' "$work/dies.csv")
-[ "$frame_before" -ge 26 ] && [ "$frame_before" -le 30 ] || fail "alert came at frame $frame_before, not at 30"
+[ "$frame_before" -ge 29 ] && [ "$frame_before" -le 30 ] || fail "alert came after frame $frame_before, not after 29 or 30"
 awk -F, 'NR > 1 && $3 >= 30 && $8 == "none" && int($39) % 4 >= 2 { exit 1 }' "$work/dies.csv" \
   || fail "camera 1 reported present after it died"
 
