@@ -82,6 +82,9 @@ health:
   min_image_structure: 0.5     # least neighbour-pixel correlation of the image's best 32x32 tile
                                # (0..0.95; 0: off). i.i.d. noise gives about 0, the rendered
                                # benchmark's images at least 0.978 (docs/reliability.md)
-  max_skew_ms: 20              # cameras of a set stamped further apart than this are not fused:
-                               # the largest group within it is kept (half the frame interval at
-                               # 25 fps, the capture backends' default pairing tolerance there)
+  # max_skew_ms: 50            # cameras of a set stamped further apart than this are not fused:
+                               # the largest group within it is kept. Not given (the default): the
+                               # capture's pairing tolerance, half the frame interval (16.7 ms at
+                               # 30 fps, 100 ms at 5 fps). A value tighter than that is refused: a
+                               # camera that reconnects out of phase would be paired but left out
+                               # of every set for good

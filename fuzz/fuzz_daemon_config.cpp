@@ -27,7 +27,9 @@ void check_accepted(const moccd::daemon::DaemonConfig& c) {
   if (!t.prior_sigma.allFinite() || !t.initial_sigma.allFinite()) broken("sigmas");
   if (!c.initial_pose.allFinite()) broken("initial pose");
   if (c.stall_timeout_ms < 20 || c.status_interval_ms < 100) broken("health intervals");
-  if (!(c.screen.min_tile_correlation >= 0 && c.screen.min_tile_correlation <= 0.95) || c.screen.max_skew_ns == 0)
+  // max_skew_ns 0: health.max_skew_ms not given (the screen follows the pairing); given, at least 10 us.
+  if (!(c.screen.min_tile_correlation >= 0 && c.screen.min_tile_correlation <= 0.95) ||
+      (c.screen.max_skew_ns != 0 && c.screen.max_skew_ns < 10000))
     broken("camera screen");
 }
 

@@ -3,6 +3,11 @@
 namespace moccd {
 namespace hal {
 
+CameraScreen::CameraScreen(const CameraScreenConfig& config, std::uint64_t pairing_tolerance_ns)
+    : config_(config) {
+  if (config_.max_skew_ns == 0) config_.max_skew_ns = pairing_tolerance_ns;
+}
+
 void CameraScreen::screen(const FrameSet& set, ScreenedSet& out) {
   out = ScreenedSet{};
   const SimultaneousCameras in_time = simultaneous_cameras(set, config_.max_skew_ns);

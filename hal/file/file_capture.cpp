@@ -96,6 +96,11 @@ Status FileCapture::start() {
   return Status::kOk;
 }
 
+std::uint64_t FileCapture::pairing_tolerance_ns() const {
+  if (!ok(init_status_) || !(info_.fps > 0)) return 0;
+  return pairing_tolerance_for(0, static_cast<std::uint64_t>(std::llround(1e9 / info_.fps)));
+}
+
 Status FileCapture::load_timestamps(std::string& error) {
   const int cameras = rig_.camera_count;
   const std::size_t entries = static_cast<std::size_t>(info_.frames) * cameras;

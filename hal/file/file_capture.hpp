@@ -50,6 +50,9 @@ class FileCapture final : public CaptureSource {
   void stop() override;
   const Message& last_error() const override { return error_; }
   CaptureStats stats() const override { return stats_; }
+  // Half the sequence's frame interval (sequence.yaml's fps), as a timestamp pairing of the
+  // recording rig would have paired its frames by default; 0 before a sequence was read.
+  std::uint64_t pairing_tolerance_ns() const override;
 
  private:
   bool enabled(int camera) const { return (config_.camera_mask >> camera) & 1u; }

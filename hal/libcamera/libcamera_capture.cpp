@@ -314,7 +314,7 @@ Status LibcameraCapture::start() {
 
   const std::uint64_t interval_ns = frame_interval_ns(config_);
   rules_.mode = config_.pairing;
-  rules_.tolerance_ns = config_.tolerance_ns != 0 ? config_.tolerance_ns : interval_ns / 2;
+  rules_.tolerance_ns = pairing_tolerance_for(config_.tolerance_ns, interval_ns);
   rules_.partner_timeout_ns =
       config_.partner_timeout_ns != 0 ? config_.partner_timeout_ns : 2 * interval_ns;
   rules_.min_cameras = config_.min_cameras_per_set != 0 ? config_.min_cameras_per_set

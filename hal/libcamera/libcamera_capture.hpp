@@ -73,6 +73,7 @@ class LibcameraCapture final : public CaptureSource {
   const char* camera_id(int camera) const;
   bool frame_rate_set(int camera) const;
   const PairingRules& pairing_rules() const { return rules_; }
+  std::uint64_t pairing_tolerance_ns() const override { return rules_.tolerance_ns; }
 
   struct Engine;  // libcamera objects and the completion queues (libcamera_capture.cpp)
 

@@ -75,6 +75,7 @@ class V4l2Capture final : public CaptureSource {
   const V4l2Camera& camera(int index) const { return cameras_[index]; }
   bool streaming(int index) const { return state_[index] == State::kStreaming; }
   const PairingRules& pairing_rules() const { return rules_; }
+  std::uint64_t pairing_tolerance_ns() const override { return rules_.tolerance_ns; }
 
  private:
   enum class State { kStreaming, kStalled, kFailed };

@@ -428,6 +428,37 @@ Status load_daemon_config(const char* path, DaemonConfig& config, Message& error
   return Status::kOk;
 }
 
+std::uint64_t configured_pairing_tolerance_ns(const DaemonConfig& c) {
+  std::uint32_t numerator = 0, denominator = 0;
+  std::uint64_t tolerance_ns = 0;
+  switch (c.hal) {
+    case HalKind::kFile: return 0;  // the sequence's rate: FileCapture::pairing_tolerance_ns
+    case HalKind::kV4l2:
+      numerator = c.v4l2.interval_numerator;
+      denominator = c.v4l2.interval_denominator;
+      tolerance_ns = c.v4l2.tolerance_ns;
+      break;
+    case HalKind::kLibcamera:
+      numerator = c.libcamera.interval_numerator;
+      denominator = c.libcamera.interval_denominator;
+      tolerance_ns = c.libcamera.tolerance_ns;
+      break;
+  }
+  if (tolerance_ns != 0) return tolerance_ns;
+  if (numerator == 0 || denominator == 0) return 0;  // the device's own rate, known once started
+  return hal::pairing_tolerance_for(0, static_cast<std::uint64_t>(numerator) * 1000000000ull / denominator);
+}
+
+Status check_max_skew(const DaemonConfig& c, std::uint64_t pairing_tolerance_ns, Message& error) {
+  if (c.screen.max_skew_ns == 0 || c.screen.max_skew_ns >= pairing_tolerance_ns) return Status::kOk;
+  error.set("config: health.max_skew_ms: %.3g ms is tighter than the capture's pairing tolerance of "
+            "%.3g ms (half a frame interval): a camera that reconnects out of phase with the others "
+            "would be paired but then left out of every set for good; leave max_skew_ms out to "
+            "follow the pairing",
+            static_cast<double>(c.screen.max_skew_ns) / 1e6, static_cast<double>(pairing_tolerance_ns) / 1e6);
+  return Status::kInvalidArgument;
+}
+
 Status validate_daemon_config(const DaemonConfig& c, bool replay, Message& error) {
   if (c.key_file[0] == '\0') {
     error.set("config: output.key_file: the stream needs a key file (or --key FILE)");
@@ -475,6 +506,7 @@ Status validate_daemon_config(const DaemonConfig& c, bool replay, Message& error
       }
       break;
   }
+  if (const Status s = check_max_skew(c, configured_pairing_tolerance_ns(c), error); !ok(s)) return s;
   if (c.rig_file[0] == '\0') {
     error.set("config: rig: the sensor head needs its rig file");
     return Status::kInvalidArgument;

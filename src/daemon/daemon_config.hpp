@@ -75,7 +75,9 @@ struct DaemonConfig {
   int stall_timeout_ms = 500;    // no tracking result for this long: a lost datagram goes out
   int status_interval_ms = 1000;
   // The camera screen before the tracker (hal/camera_screen.hpp): health.min_image_structure is
-  // its min_tile_correlation (0: off), health.max_skew_ms its max_skew_ns.
+  // its min_tile_correlation (0: off), health.max_skew_ms its max_skew_ns. Without max_skew_ms
+  // (max_skew_ns 0) the screen follows the capture source's pairing tolerance, which the
+  // pipeline reads from the source (a streaming backend's once started: the negotiated rate).
   hal::CameraScreenConfig screen;
 };
 
@@ -85,6 +87,18 @@ Status load_daemon_config(const char* path, DaemonConfig& config, Message& error
 // Whole-config checks, after the command line has had its say. A replay needs no rig, person or
 // initial pose in the file (the sequence has them); the sensor head needs all three.
 Status validate_daemon_config(const DaemonConfig& config, bool replay, Message& error);
+
+// The tolerance the configured streaming backend will pair within: v4l2/libcamera tolerance_ns,
+// or half the frame interval of their fps. 0 where the file does not tell: the file HAL (its
+// sequence's rate decides, FileCapture::pairing_tolerance_ns) and a device's own rate.
+std::uint64_t configured_pairing_tolerance_ns(const DaemonConfig& config);
+
+// health.max_skew_ms against a pairing tolerance. Refused when tighter: a free-running camera
+// that reconnects out of phase is paired anywhere within the pairing tolerance and keeps that
+// phase, so a tighter screen would leave it out for good (the pose degraded while the camera
+// works). A wider one is allowed. validate_daemon_config checks the configured tolerance, the
+// pipeline the source's own once it is known.
+Status check_max_skew(const DaemonConfig& config, std::uint64_t pairing_tolerance_ns, Message& error);
 
 const char* hal_kind_name(HalKind kind);
 

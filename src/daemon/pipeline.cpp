@@ -31,8 +31,8 @@ Status Pipeline::init(const DaemonConfig& config, hal::CaptureSource& source, bo
                       const Rig& rig, const PersonDimensions& person, const Phi& initial_pose,
                       const StreamKey& key, std::uint64_t session, Message& error) {
   config_ = config;
-  screen_ = hal::CameraScreen(config.screen);
   source_ = &source;
+  if (const Status s = follow_pairing(error); !ok(s)) return s;
   live_timestamps_ = live_timestamps;
   lockstep_ = config.hal == HalKind::kFile && config.pacing == Pacing::kLockstep;
   session_ = session;
@@ -61,11 +61,29 @@ Status Pipeline::init(const DaemonConfig& config, hal::CaptureSource& source, bo
   return Status::kOk;
 }
 
+// The camera screen follows the source's pairing tolerance unless health.max_skew_ms is given,
+// and that may not be tighter (check_max_skew says why). A source knows its tolerance from its
+// configuration (the file HAL) or once started (a streaming backend): init() and start() ask.
+Status Pipeline::follow_pairing(Message& error) {
+  const std::uint64_t tolerance_ns = source_->pairing_tolerance_ns();
+  if (tolerance_ns != 0) {
+    const Status status = check_max_skew(config_, tolerance_ns, error);
+    if (!ok(status)) return status;
+  }
+  screen_ = hal::CameraScreen(config_.screen, tolerance_ns);
+  return Status::kOk;
+}
+
 Status Pipeline::start(Message& error) {
   const Status status = source_->start();
   if (!ok(status)) {
     error.set("capture: %s", source_->last_error().c_str());
     return status;
+  }
+  // A streaming backend's pairing tolerance comes from the rate it negotiated at start.
+  if (const Status s = follow_pairing(error); !ok(s)) {
+    source_->stop();
+    return s;
   }
   started_ = true;
   last_result_ns_ = monotonic_ns();

@@ -75,6 +75,10 @@ class Pipeline {
     tracking_hook_context_ = context;
   }
 
+  // The camera screen's skew tolerance in force (health.max_skew_ms, or the source's pairing
+  // tolerance once the source knows it).
+  std::uint64_t screen_max_skew_ns() const { return screen_.config().max_skew_ns; }
+
   // Starts the source and creates the threads.
   Status start(Message& error);
 
@@ -114,6 +118,7 @@ class Pipeline {
   void release_returned();
   void publish(PoseDatagram& pose);
   void send_alert(StreamAlert alert, std::uint64_t now_ns);
+  Status follow_pairing(Message& error);
 
   DaemonConfig config_;
   hal::CaptureSource* source_ = nullptr;

@@ -157,8 +157,72 @@ TEST(DaemonConfig, TheExampleIsValid) {
   LONGS_EQUAL(500, config.stall_timeout_ms);
   // The example states the camera screen's defaults.
   DOUBLES_EQUAL(hal::kDefaultMinTileCorrelation, config.screen.min_tile_correlation, 0);
-  UNSIGNED_LONGLONGS_EQUAL(hal::kDefaultMaxSkewNs, config.screen.max_skew_ns);
+  // No max_skew_ms: the screen follows the pairing, half the 33.3 ms interval at 30 fps.
+  UNSIGNED_LONGLONGS_EQUAL(0, config.screen.max_skew_ns);
+  UNSIGNED_LONGLONGS_EQUAL(16666666, configured_pairing_tolerance_ns(config));
   CHECK_TEXT(ok(validate_daemon_config(config, false, error)), error.c_str());
+}
+
+namespace {
+
+// A sensor head's configuration with two V4L2 cameras at `fps`, and `health` (YAML lines).
+std::string sensor_config(int fps, const std::string& health = "") {
+  return "version: 1\nhal: v4l2\nv4l2:\n  devices: [/dev/video0, /dev/video1]\n  fps: " +
+         std::to_string(fps) +
+         "\nrig: /etc/moccd/rig.yaml\nperson: {forearm_length: 0.27, hand_length: 0.19}\n"
+         "initial_pose: [-0.2, 0.0, 1.2, 0.0, 0.0, 0.0, 0.0, 0.045, 0.042]\n"
+         "output: {key_file: /etc/moccd/moccd.key}\n" +
+         (health.empty() ? "" : "health:\n" + health);
+}
+
+}  // namespace
+
+// Without health.max_skew_ms the camera screen takes the capture's pairing tolerance, half the
+// frame interval: at 5 fps a camera 60 ms out of phase is paired, and the screen keeps it.
+TEST(DaemonConfig, TheScreenFollowsThePairingToleranceOfTheFrameRate) {
+  const struct {
+    int fps;
+    std::uint64_t tolerance_ns;
+  } rates[] = {{5, 100000000}, {15, 33333333}, {30, 16666666}};
+  for (const auto& rate : rates) {
+    DaemonConfig c;
+    CHECK_TEXT(ok(load_text(sensor_config(rate.fps), c, error)), error.c_str());
+    CHECK_TEXT(ok(validate_daemon_config(c, false, error)), error.c_str());
+    UNSIGNED_LONGLONGS_EQUAL(0, c.screen.max_skew_ns);
+    UNSIGNED_LONGLONGS_EQUAL(rate.tolerance_ns, configured_pairing_tolerance_ns(c));
+    const hal::CameraScreen screen(c.screen, configured_pairing_tolerance_ns(c));
+    UNSIGNED_LONGLONGS_EQUAL(rate.tolerance_ns, screen.config().max_skew_ns);
+  }
+  // A configured pairing tolerance wins over the rate; the file HAL's comes from its sequence.
+  config.hal = HalKind::kV4l2;
+  config.v4l2.tolerance_ns = 5000000;
+  UNSIGNED_LONGLONGS_EQUAL(5000000, configured_pairing_tolerance_ns(config));
+  config.hal = HalKind::kFile;
+  UNSIGNED_LONGLONGS_EQUAL(0, configured_pairing_tolerance_ns(config));
+}
+
+// An explicit health.max_skew_ms tighter than the pairing would leave a camera that reconnects
+// out of phase out for good: refused, saying so. As wide as the pairing or wider is allowed.
+TEST(DaemonConfig, AMaxSkewTighterThanThePairingIsRefused) {
+  CHECK(ok(load_text(sensor_config(5, "  max_skew_ms: 20\n"), config, error)));
+  UNSIGNED_LONGLONGS_EQUAL(20000000, config.screen.max_skew_ns);
+  LONGS_EQUAL(static_cast<int>(Status::kInvalidArgument),
+              static_cast<int>(validate_daemon_config(config, false, error)));
+  STRCMP_CONTAINS("health.max_skew_ms: 20 ms is tighter than the capture's pairing tolerance of 100 ms",
+                  error.c_str());
+  STRCMP_CONTAINS("reconnects out of phase", error.c_str());
+  for (const char* allowed : {"  max_skew_ms: 100\n", "  max_skew_ms: 250\n"}) {
+    DaemonConfig c;
+    CHECK(ok(load_text(sensor_config(5, allowed), c, error)));
+    CHECK_TEXT(ok(validate_daemon_config(c, false, error)), error.c_str());
+  }
+  DaemonConfig at30;
+  CHECK(ok(load_text(sensor_config(30, "  max_skew_ms: 20\n"), at30, error)));
+  CHECK_TEXT(ok(validate_daemon_config(at30, false, error)), error.c_str());
+  // The source's own tolerance (a replay's sequence, a negotiated rate) is checked alike.
+  CHECK(!ok(check_max_skew(at30, 33333333, error)));
+  STRCMP_CONTAINS("33.3 ms", error.c_str());
+  CHECK(ok(check_max_skew(at30, 16666666, error)));
 }
 
 TEST(DaemonConfig, UnknownKeyIsNamed) {

@@ -184,6 +184,7 @@ class SilentAfter : public hal::CaptureSource {
   void release(const hal::FrameSet* frames) override { inner_.release(frames); }
   void stop() override { inner_.stop(); }
   const Message& last_error() const override { return timeout_reported_ ? error_ : inner_.last_error(); }
+  std::uint64_t pairing_tolerance_ns() const override { return inner_.pairing_tolerance_ns(); }
   hal::CaptureStats stats() const override {
     hal::CaptureStats stats = inner_.stats();
     stats.errors += timeout_reported_ ? 1 : 0;
@@ -305,6 +306,8 @@ TEST_GROUP(DaemonPipeline) {
 TEST(DaemonPipeline, EveryFrameInOrderAndNoHeapInTheSteadyState) {
   Fixture fx;
   fx.init("heap", Pacing::kLockstep, true);
+  // No health.max_skew_ms: the screen follows the file HAL, half the 25 fps sequence's interval.
+  UNSIGNED_LONGLONGS_EQUAL(20000000, fx.pipeline->screen_max_skew_ns());
   // A notify socket is present so that the keep-alive and status path really sends.
   NotifyListener listener("heap");
   SystemdNotifier notifier;

@@ -512,3 +512,22 @@ TEST(FileCapture, AcquireBeforeStartIsAnError) {
   const FrameSet* set = nullptr;
   LONGS_EQUAL(static_cast<int>(Status::kInvalidArgument), static_cast<int>(capture.acquire(&set, 10)));
 }
+
+// The tolerance a replay's camera screen follows: half the frame interval of sequence.yaml's fps,
+// as the recording rig's timestamp pairing would have had by default; 0 without a sequence.
+TEST(FileCapture, ThePairingToleranceIsHalfTheSequencesFrameInterval) {
+  const struct {
+    double fps;
+    std::uint64_t tolerance_ns;
+  } rates[] = {{5, 100000000}, {15, 33333333}, {30, 16666666}};
+  for (const auto& rate : rates) {
+    small.fps = rate.fps;
+    write_small_sequence(dir.path(), small);
+    const FileCapture capture(config);
+    CHECK_TEXT(ok(capture.init_status()), capture.last_error().c_str());
+    UNSIGNED_LONGLONGS_EQUAL(rate.tolerance_ns, capture.pairing_tolerance_ns());
+  }
+  config.sequence_dir = dir.file("missing");
+  const FileCapture none(config);
+  UNSIGNED_LONGLONGS_EQUAL(0, none.pairing_tolerance_ns());
+}

@@ -113,16 +113,23 @@ hal::CameraScreenConfig replay_screen_config() {
   return config;
 }
 
+std::uint64_t replay_max_skew_ns() {
+  hal::FileCaptureConfig config;
+  config.sequence_dir = replay_dir();
+  const hal::FileCapture capture(config);
+  return hal::CameraScreen(replay_screen_config(), capture).config().max_skew_ns;
+}
+
 void run_replay(const hal::FaultPlan& faults, const TrackerConfig& config, ReplayRun& run,
                 const hal::CameraScreenConfig& screen_config) {
   run = ReplayRun{};
-  hal::CameraScreen screen(screen_config);
   hal::FileCaptureConfig capture_config;
   capture_config.sequence_dir = replay_dir();
   capture_config.faults = faults;
   hal::FileCapture capture(capture_config);
   run.start = capture.init_status();
   if (!ok(run.start)) return;
+  hal::CameraScreen screen(screen_config, capture);  // as the daemon's pipeline: its pairing
   Tracker tracker;
   Message error;
   run.start = tracker.init(config, capture.rig(), capture.sequence().person, capture.sequence().init, error);

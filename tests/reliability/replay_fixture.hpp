@@ -62,11 +62,15 @@ struct ReplayRun {
 bool light_tracker();
 TrackerConfig replay_config();
 
-// The camera screen of the replays: the defaults of hal::CameraScreenConfig (as the daemon's), with
-// each check switched off by the environment to show the tracker without it:
-// MOCCD_RELIABILITY_NO_FREEZE_DETECTOR, MOCCD_RELIABILITY_NO_STRUCTURE_CHECK,
-// MOCCD_RELIABILITY_NO_SKEW_CHECK.
+// The camera screen of the replays: the defaults of hal::CameraScreenConfig (as the daemon's; the
+// skew tolerance follows the file HAL's pairing tolerance), with each check switched off by the
+// environment to show the tracker without it: MOCCD_RELIABILITY_NO_FREEZE_DETECTOR,
+// MOCCD_RELIABILITY_NO_STRUCTURE_CHECK, MOCCD_RELIABILITY_NO_SKEW_CHECK.
 hal::CameraScreenConfig replay_screen_config();
+
+// The skew tolerance that screen works with on replay_dir(): half its frame interval (20 ms at
+// kReplayFps), unless switched off.
+std::uint64_t replay_max_skew_ns();
 
 // Replays replay_dir() with `faults` through FileCapture and the camera screen into a Tracker
 // with `config`; the tracker's time is the screened set's.

@@ -16,6 +16,9 @@ using namespace moccd::hal;
 
 namespace {
 
+// The pairing tolerance of a 25 fps source: half its 40 ms frame interval.
+constexpr std::uint64_t kTolerance25FpsNs = 20000000;
+
 struct TestImage {
   std::vector<std::uint16_t> pixels;
   ImageView view;
@@ -129,38 +132,38 @@ TEST_GROUP(FrameSkew) {
 };
 
 TEST(FrameSkew, ASetWithinTheToleranceKeepsEveryCamera) {
-  const SimultaneousCameras s = simultaneous_cameras(set, kDefaultMaxSkewNs);
+  const SimultaneousCameras s = simultaneous_cameras(set, kTolerance25FpsNs);
   UNSIGNED_LONGS_EQUAL(0x7, s.mask);
   UNSIGNED_LONGLONGS_EQUAL(1000000000ull, s.timestamp_ns);
 }
 
 TEST(FrameSkew, TheLateCameraIsLeftOut) {
   set.cameras[1].timestamp_ns += 30000000;
-  const SimultaneousCameras s = simultaneous_cameras(set, kDefaultMaxSkewNs);
+  const SimultaneousCameras s = simultaneous_cameras(set, kTolerance25FpsNs);
   UNSIGNED_LONGS_EQUAL(0x5, s.mask);
   UNSIGNED_LONGLONGS_EQUAL(1000000000ull, s.timestamp_ns);
 }
 
 TEST(FrameSkew, TheEarlyCameraIsLeftOutAndTheSetTakesTheOthersTime) {
   set.cameras[0].timestamp_ns -= 30000000;
-  const SimultaneousCameras s = simultaneous_cameras(set, kDefaultMaxSkewNs);
+  const SimultaneousCameras s = simultaneous_cameras(set, kTolerance25FpsNs);
   UNSIGNED_LONGS_EQUAL(0x6, s.mask);
   UNSIGNED_LONGLONGS_EQUAL(1000005000ull, s.timestamp_ns);
 }
 
 TEST(FrameSkew, TheToleranceItselfIsWithinAndTwoApartKeepTheEarlier) {
   set.cameras[2].present = false;
-  set.cameras[1].timestamp_ns = set.cameras[0].timestamp_ns + kDefaultMaxSkewNs;
-  UNSIGNED_LONGS_EQUAL(0x3, simultaneous_cameras(set, kDefaultMaxSkewNs).mask);
+  set.cameras[1].timestamp_ns = set.cameras[0].timestamp_ns + kTolerance25FpsNs;
+  UNSIGNED_LONGS_EQUAL(0x3, simultaneous_cameras(set, kTolerance25FpsNs).mask);
   set.cameras[1].timestamp_ns += 1;
-  UNSIGNED_LONGS_EQUAL(0x1, simultaneous_cameras(set, kDefaultMaxSkewNs).mask);
-  set.cameras[0].timestamp_ns += 3 * kDefaultMaxSkewNs;  // now camera 1 is the earlier one
-  UNSIGNED_LONGS_EQUAL(0x2, simultaneous_cameras(set, kDefaultMaxSkewNs).mask);
+  UNSIGNED_LONGS_EQUAL(0x1, simultaneous_cameras(set, kTolerance25FpsNs).mask);
+  set.cameras[0].timestamp_ns += 3 * kTolerance25FpsNs;  // now camera 1 is the earlier one
+  UNSIGNED_LONGS_EQUAL(0x2, simultaneous_cameras(set, kTolerance25FpsNs).mask);
 }
 
 TEST(FrameSkew, NothingPresentKeepsNothing) {
   for (int c = 0; c < 3; ++c) set.cameras[c].present = false;
-  UNSIGNED_LONGS_EQUAL(0, simultaneous_cameras(set, kDefaultMaxSkewNs).mask);
+  UNSIGNED_LONGS_EQUAL(0, simultaneous_cameras(set, kTolerance25FpsNs).mask);
 }
 
 TEST_GROUP(CameraScreen) {
@@ -183,7 +186,7 @@ TEST_GROUP(CameraScreen) {
 };
 
 TEST(CameraScreen, EachCheckLeavesOutItsCameraAndKeepsTheRest) {
-  CameraScreen screen;
+  CameraScreen screen(CameraScreenConfig{}, kTolerance25FpsNs);
   ScreenedSet out;
   screen.screen(set, out);
   LONGS_EQUAL(3, out.kept);
@@ -212,7 +215,7 @@ TEST(CameraScreen, ChecksSwitchedOffKeepEverything) {
   config.detect_frozen = false;
   config.min_tile_correlation = 0;
   config.max_skew_ns = UINT64_MAX;
-  CameraScreen screen(config);
+  CameraScreen screen(config, kTolerance25FpsNs);
   ScreenedSet out;
   set.cameras[1].image = noise.view;
   set.cameras[2].timestamp_ns += 30000000;
@@ -222,11 +225,44 @@ TEST(CameraScreen, ChecksSwitchedOffKeepEverything) {
 }
 
 TEST(CameraScreen, AMissingCameraIsNeitherCountedNorKept) {
-  CameraScreen screen;
+  CameraScreen screen(CameraScreenConfig{}, kTolerance25FpsNs);
   ScreenedSet out;
   set.cameras[1].present = false;
   screen.screen(set, out);
   LONGS_EQUAL(2, out.kept);
   CHECK_FALSE(out.images[1].valid());
   LONGS_EQUAL(0, out.skewed + out.frozen + out.unstructured);
+}
+
+// At 5 fps a free-running camera that reconnected out of phase is paired up to 100 ms (half the
+// 200 ms interval) from the others. The default screen follows that pairing and keeps a camera
+// 60 ms apart in every set; the former fixed 20 ms left it out of every set for good.
+TEST(CameraScreen, ByDefaultTheToleranceFollowsThePairingAt5Fps) {
+  const std::uint64_t pairing_ns = pairing_tolerance_for(0, 200000000);
+  CameraScreen screen(CameraScreenConfig{}, pairing_ns);
+  UNSIGNED_LONGLONGS_EQUAL(100000000, screen.config().max_skew_ns);
+  CameraScreenConfig fixed;
+  fixed.max_skew_ns = 20000000;
+  CameraScreen fixed_screen(fixed, pairing_ns);
+  UNSIGNED_LONGLONGS_EQUAL(20000000, fixed_screen.config().max_skew_ns);
+  test::ViewStyle style;
+  for (int frame = 0; frame < 4; ++frame) {
+    test::SyntheticViews frame_views;
+    style.seed = 10u + static_cast<std::uint32_t>(frame);  // new sensor noise: no repeats
+    test::render_silhouettes(test::make_test_rig(3), test::test_person(), test::test_phi(), style, frame_views);
+    for (int c = 0; c < 3; ++c) {
+      set.cameras[c].image = frame_views.views[c];
+      set.cameras[c].timestamp_ns = 200000000ull * static_cast<std::uint64_t>(frame + 1);
+    }
+    set.cameras[1].timestamp_ns += 60000000;  // camera 1 reopened 60 ms out of phase
+    ScreenedSet out;
+    screen.screen(set, out);
+    LONGS_EQUAL(3, out.kept);
+    LONGS_EQUAL(0, out.skewed);
+    UNSIGNED_LONGLONGS_EQUAL(set.cameras[0].timestamp_ns, out.timestamp_ns);
+    fixed_screen.screen(set, out);
+    LONGS_EQUAL(2, out.kept);
+    LONGS_EQUAL(1, out.skewed);
+    CHECK_FALSE(out.images[1].valid());
+  }
 }

@@ -224,7 +224,7 @@ TEST(DaemonCameraScreen, ACameraStampedApartIsLeftOut) {
   skew.camera = 1;
   skew.first_frame = kFaultFirst;
   skew.last_frame = kFaultLast;
-  skew.value = 30000000;  // 30 ms, beyond the default 20 ms
+  skew.value = 30000000;  // 30 ms, beyond the default 20 ms (half the 25 fps replay's interval)
   FrozenRun run;
   run_fault(skew, run);
   check_left_out(run, 1);

@@ -116,7 +116,7 @@ void run_case(const FaultCase& c) {
     // leaves that camera out where the skew is beyond its tolerance.
     if (c.kind == hal::FaultKind::kTimestampOffset && c.camera >= 0) {
       LONGS_EQUAL(in_window ? std::llabs(c.value) : 0, std::llabs(r.skew_ns));
-      const bool beyond = static_cast<std::uint64_t>(std::llabs(c.value)) > replay_screen_config().max_skew_ns;
+      const bool beyond = static_cast<std::uint64_t>(std::llabs(c.value)) > replay_max_skew_ns();
       LONGS_EQUAL(in_window && beyond ? 1 : 0, r.skewed);
     }
     // A camera of noise: the screen finds no structure in it and leaves it out.

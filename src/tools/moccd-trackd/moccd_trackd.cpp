@@ -228,10 +228,11 @@ int main(int argc, char** argv) {
   // Init is over: from here to the end of the run nothing may allocate, in any thread.
   moccd::test::HeapCounter heap;
 #endif
-  std::fprintf(stderr, "moccd-trackd: running: hal %s, %d cameras, %d filters%s, session %" PRIu64
+  std::fprintf(stderr, "moccd-trackd: running: hal %s, %d cameras, %d filters%s, max skew %.1f ms, session %" PRIu64
                ", stream to %s\n",
                hal_kind_name(config->hal), rig->camera_count, config->tracker.model_count,
-               config->parallel_instances ? " in parallel" : "", session, config->destination);
+               config->parallel_instances ? " in parallel" : "",
+               static_cast<double>(pipeline->screen_max_skew_ns()) / 1e6, session, config->destination);
   notifier.ready();
 
   run_service(*pipeline, notifier, signal_fd, config->status_interval_ms, stderr);

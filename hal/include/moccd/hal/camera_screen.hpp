@@ -21,7 +21,13 @@ namespace hal {
 struct CameraScreenConfig {
   bool detect_frozen = true;
   double min_tile_correlation = kDefaultMinTileCorrelation;  // 0: every image has structure
-  std::uint64_t max_skew_ns = kDefaultMaxSkewNs;
+  // Cameras of a set stamped further apart than this are left out (frame_skew.hpp). 0, the
+  // default: the capture source's pairing tolerance (CaptureSource::pairing_tolerance_ns, half a
+  // frame interval unless configured). Never tighter than that: a free-running camera that
+  // reconnects out of phase with the others is paired anywhere within the pairing tolerance and
+  // stays at that phase, so a tighter screen would leave it out for good (the daemon refuses such
+  // a health.max_skew_ms). A fixed 20 ms did that below 25 fps.
+  std::uint64_t max_skew_ns = 0;
 };
 
 struct ScreenedSet {
@@ -35,7 +41,12 @@ struct ScreenedSet {
 
 class CameraScreen {
  public:
-  explicit CameraScreen(const CameraScreenConfig& config = CameraScreenConfig{}) : config_(config) {}
+  CameraScreen() = default;  // leaves out every camera stamped apart at all: assign one of the below
+  // The screen of frame sets from a source that pairs within `pairing_tolerance_ns`; config()
+  // then holds the skew tolerance in force.
+  CameraScreen(const CameraScreenConfig& config, std::uint64_t pairing_tolerance_ns);
+  CameraScreen(const CameraScreenConfig& config, const CaptureSource& source)
+      : CameraScreen(config, source.pairing_tolerance_ns()) {}
   void screen(const FrameSet& set, ScreenedSet& out);
   void reset() { frozen_.reset(); }
   const CameraScreenConfig& config() const { return config_; }

@@ -45,6 +45,14 @@ struct CaptureStats {
   std::uint64_t errors = 0;           // device or file errors reported through last_error()
 };
 
+// The timestamp pairing tolerance of a source running at `frame_interval_ns`: the configured one,
+// or (0 configured) half a frame interval, the widest that still pairs each frame with its own
+// instant (any wider, a camera's next frame can be nearer). The V4L2 and libcamera backends pair
+// within it; the camera screen's default skew tolerance follows it (camera_screen.hpp).
+inline std::uint64_t pairing_tolerance_for(std::uint64_t configured_ns, std::uint64_t frame_interval_ns) {
+  return configured_ns != 0 ? configured_ns : frame_interval_ns / 2;
+}
+
 class CaptureSource {
  public:
   virtual ~CaptureSource() = default;
@@ -70,6 +78,11 @@ class CaptureSource {
   virtual const Message& last_error() const = 0;
 
   virtual CaptureStats stats() const = 0;
+
+  // How far apart the timestamps of one set's cameras may lie: the tolerance the source pairs
+  // within (pairing_tolerance_for above), or for a source that does not pair (a replay) the one its
+  // recording rate gives. 0 while not yet known (a streaming backend knows it after start()).
+  virtual std::uint64_t pairing_tolerance_ns() const = 0;
 };
 
 }  // namespace hal

@@ -2,7 +2,8 @@
 // images as one instant; a camera stamped apart from the others by more than the tolerance saw the
 // limb somewhere else, and fusing it would pull the fit between two poses while the state claims
 // full confidence. Such a camera is left out of the set like a missing one (the state degrades);
-// the rest keep the pose valid.
+// the rest keep the pose valid. The camera screen's tolerance follows the capture source's pairing
+// tolerance unless configured (camera_screen.hpp).
 #pragma once
 
 #include <cstdint>
@@ -11,12 +12,6 @@
 
 namespace moccd {
 namespace hal {
-
-// Default tolerance: 20 ms, half the frame interval at 25 fps. The V4L2 and libcamera backends
-// pair frames within half a frame interval by default, so at 25 fps and above this never leaves
-// out a camera their default pairing accepted; it catches a source that does not pair (the file
-// HAL) or a pairing tolerance configured wider.
-inline constexpr std::uint64_t kDefaultMaxSkewNs = 20000000;
 
 struct SimultaneousCameras {
   std::uint32_t mask = 0;          // present cameras within the tolerance of each other
