@@ -40,6 +40,7 @@ need(isinstance(s["lost_frames"], int) and 0 <= s["lost_frames"] <= 6, "lost_fra
 need(all(s["mean_error_m"][p] >= 0 for p in ("p1", "p2", "p3")), "mean_error_m")
 insufficient = sum(r["buckets"][p][4] for p in ("p1", "p2", "p3"))
 need(abs(r["recognition_rate"] - (3 - insufficient) / 3.0) < 1e-9, "rate matches the buckets")
+need(s["screened_out"] == {"skewed": 0, "frozen": 0, "unstructured": 0}, "the camera screen keeps every image")
 PY
 python3 - "$work/t.csv" <<'PY' || fail "trace CSV"
 import csv, sys
@@ -69,7 +70,24 @@ python3 -c "import json,sys; r=json.load(open(sys.argv[1])); sys.exit(r['cameras
   "$work/c.json" || fail "cameras 0,1 in the JSON"
 head -c 8 "$work/c.png" | od -An -c | grep -q "P   N   G" || fail "--plot .png is not a PNG"
 
-# 3. Errors: non-zero exit, and the reason names what is wrong.
+# 3. The daemon's camera screen: camera 1 stamped 30 ms late in frames 2 and 4 (beyond 20 ms, half
+# the 25 fps interval) is left out there; 15 ms late in frame 1 is within and kept.
+cp -r "$work/seq" "$work/skewed"
+python3 - "$work/skewed/timestamps.csv" <<'PY'
+import sys
+late = {(1, 1): 15000000, (2, 1): 30000000, (4, 1): 30000000}
+with open(sys.argv[1], "w") as f:
+    f.write("frame,camera,t_ns\n")
+    for frame in range(6):
+        for camera in range(3):
+            f.write("%d,%d,%d\n" % (frame, camera, frame * 40000000 + late.get((frame, camera), 0)))
+PY
+"$eval_exe" "$work/skewed" --threads 1 --json "$work/s.json" > "$work/s.txt" 2>&1 || fail "skewed run"
+python3 -c "import json,sys; r=json.load(open(sys.argv[1])); sys.exit(r['sequences'][0]['screened_out'] != {'skewed': 2, 'frozen': 0, 'unstructured': 0})" \
+  "$work/s.json" || fail "the screen leaves out camera 1 of frames 2 and 4"
+grep -q "camera screen left out 2 images: 2 stamped apart" "$work/s.txt" || fail "no screen line in the table"
+
+# 4. Errors: non-zero exit, and the reason names what is wrong.
 expect_error() {  # expected-text args...
   local expected="$1"; shift
   "$eval_exe" "$@" > "$work/e.out" 2> "$work/e.err"

@@ -88,6 +88,11 @@ std::string table_text(const EvalReport& r) {
       t += format("%-*s   warning: %d images missing or unreadable, first: %s\n", w, "",
                   run.missing_images, run.first_missing.c_str());
     }
+    if (run.skewed_images + run.frozen_images + run.unstructured_images > 0) {
+      t += format("%-*s   camera screen left out %d images: %d stamped apart, %d frozen, %d without structure\n",
+                  w, "", run.skewed_images + run.frozen_images + run.unstructured_images,
+                  run.skewed_images, run.frozen_images, run.unstructured_images);
+    }
   }
   t += "\n";
   t += format("%-10s", "buckets");
@@ -180,6 +185,11 @@ std::string json_text(const EvalReport& r) {
     j.end_object();
     j.key("ms_per_frame").value(median(run.step_ms));
     j.key("missing_images").value(run.missing_images);
+    j.key("screened_out").begin_object();
+    j.key("skewed").value(run.skewed_images);
+    j.key("frozen").value(run.frozen_images);
+    j.key("unstructured").value(run.unstructured_images);
+    j.end_object();
     j.key("error");
     if (run.error.empty()) {
       j.null();

@@ -2,12 +2,12 @@
 
 #include <sys/stat.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
 
 #include "file/file_capture.hpp"
+#include "moccd/hal/camera_screen.hpp"
 #include "moccd/eval/tool_input.hpp"
 #include "method_factory.hpp"
 #include "overlay.hpp"
@@ -97,6 +97,9 @@ SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
   if (!ok(capture->init_status()) || !ok(capture->start())) {
     return finish(job.dir + ": " + capture->last_error().c_str());
   }
+  // As the daemon's pipeline: the screen's defaults, its skew tolerance the file HAL's pairing.
+  hal::CameraScreen screen(hal::CameraScreenConfig{}, *capture);
+  hal::ScreenedSet screened;
 
   std::string error;
   std::unique_ptr<TrackingMethod> method = make_method(options, error);
@@ -127,14 +130,16 @@ SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
       errors_seen = capture->stats().errors;
       if (run.first_missing.empty()) run.first_missing = capture->last_error().c_str();
     }
-    ImageView images[capacity::kMaxCameras];
-    const int cameras = std::min(set->camera_count, capacity::kMaxCameras);
-    for (int c = 0; c < cameras; ++c) {
-      if (set->cameras[c].present) images[c] = set->cameras[c].image;
-    }
+    // A camera left out by the screen reaches the method as a missing one, and the method's time
+    // is that of the cameras kept.
+    screen.screen(*set, screened);
+    run.skewed_images += screened.skewed;
+    run.frozen_images += screened.frozen;
+    run.unstructured_images += screened.unstructured;
+    const ImageView* images = screened.images;
     TrackOutput out;
     const auto t0 = std::chrono::steady_clock::now();
-    const Status stepped = method->step(set->frame_index, set->timestamp_ns, images, out);
+    const Status stepped = method->step(set->frame_index, screened.timestamp_ns, images, out);
     const auto t1 = std::chrono::steady_clock::now();
     run.step_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     if (!ok(stepped)) {

@@ -37,6 +37,11 @@ struct SequenceRun {
   std::vector<double> step_ms;  // time of method.step() per frame
   int missing_images = 0;       // images the HAL could not deliver
   std::string first_missing;    // its reason, naming the file
+  // Images the daemon's camera screen left out (hal/camera_screen.hpp): stamped apart from the
+  // other cameras, repeating the camera's previous image, without spatial structure.
+  int skewed_images = 0;
+  int frozen_images = 0;
+  int unstructured_images = 0;
   int overlays_written = 0;
   std::vector<FrameTrace> trace;  // filled with --trace only
   std::string error;  // non-empty: the sequence could not be run to its end
@@ -49,6 +54,8 @@ bool prepare_sequence(const std::string& dir, const EvalOptions& options, Sequen
 // The --trace CSV of all runs, in sequence order.
 std::string trace_csv(const std::vector<SequenceRun>& runs);
 
+// Every frame set passes the daemon's camera screen with its defaults (the skew tolerance half the
+// sequence's frame interval) before the method sees it, so the figures are the daemon's.
 // frames_done is advanced after every frame, for the progress display.
 SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
                          std::atomic<long>& frames_done);
