@@ -219,7 +219,9 @@ output:
 health:
   stall_timeout_ms: 5000   # one emulated CPU tracks a frame in well over the board's 500 ms
   status_interval_ms: 200
-  max_skew_ms: 100         # vivid runs free (no trigger): half a period at 5 fps, as the pairing
+  max_skew_ms: 100         # vivid runs free (no trigger): half a period at 5 fps, as the pairing;
+                           # the daemon's default now follows the pairing (100 ms at 5 fps), so
+                           # this line is redundant: kept until a VM run without it has passed
 YAML
 }
 {
