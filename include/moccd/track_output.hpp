@@ -6,6 +6,7 @@
 
 #include "moccd/capacity.hpp"
 #include "moccd/kinematic_filter.hpp"
+#include "moccd/limb_model.hpp"
 #include "moccd/moccd.hpp"
 #include "moccd/types.hpp"
 #include "moccd/winner_takes_all.hpp"
@@ -44,5 +45,9 @@ struct TrackOutput {
   std::uint32_t bad_frames = 0;            // consecutive frames without an acceptable fit; a weak
                                            // fit lost past max_weak_seconds is not one of them
 };
+
+// Sets out's pose: phi with its covariance, and the three points with theirs (propagated through
+// the limb model's Jacobians).
+void fill_pose(const Phi& phi, const PhiCov& cov, const PersonDimensions& person, TrackOutput& out);
 
 }  // namespace moccd

@@ -108,7 +108,6 @@ class Tracker {
  private:
   void reinitialise(const Phi& pose);
   void enabled_only(const ImageView images[], ImageView enabled[]) const;
-  void fill_pose(const Phi& phi, const PhiCov& cov, TrackOutput& out) const;
 
   TrackerConfig config_;
   Rig rig_;

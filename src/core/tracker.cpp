@@ -8,15 +8,6 @@
 
 namespace moccd {
 
-const char* track_state_name(TrackState state) {
-  switch (state) {
-    case TrackState::kTracking: return "tracking";
-    case TrackState::kDegraded: return "degraded";
-    case TrackState::kLost: return "lost";
-  }
-  return "unknown";
-}
-
 Status Tracker::init(const TrackerConfig& config, const Rig& rig, const PersonDimensions& person,
                      const Phi& initial_pose, Message& error) {
   if (config.model_count < 1 || config.model_count > capacity::kMaxFilters) {
@@ -192,7 +183,7 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
                 : confirmed   ? TrackState::kTracking
                               : TrackState::kDegraded;
     out.pose_valid = !weak_too_long;
-    fill_pose(reported.mean, reported.cov, out);
+    fill_pose(reported.mean, reported.cov, person_, out);
   } else {
     // No acceptable fit: lost at once, no valid pose. The filters coast on their predictions for a
     // few frames (a fast motion may have outrun one frame), then the bank starts over.
@@ -200,7 +191,7 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
     out.state = TrackState::kLost;
     out.pose_valid = false;
     fill_pose(decision.winner >= 0 ? reported.mean : start_[0],
-              decision.winner >= 0 ? reported.cov : start_cov_[0], out);
+              decision.winner >= 0 ? reported.cov : start_cov_[0], person_, out);
     if (bad_frames_ > static_cast<std::uint32_t>(config_.coast_frames)) {
       const bool from_last = config_.reinitialisation == Reinitialisation::kLastGood && have_last_good_;
       reinitialise(from_last ? last_good_ : initial_pose_);
@@ -215,16 +206,6 @@ Status Tracker::step(std::uint64_t frame_index, std::uint64_t timestamp_ns,
   predict(timestamp_ns);
   for (int i = 0; i < config_.model_count; ++i) measure(i, images);
   return conclude(frame_index, timestamp_ns, images, out);
-}
-
-void Tracker::fill_pose(const Phi& phi, const PhiCov& cov, TrackOutput& out) const {
-  out.phi = phi;
-  out.phi_cov = cov;
-  Mat3x9 jacobians[3];
-  jacobians[0].setZero();
-  jacobians[0].leftCols<3>().setIdentity();  // p1 is part of phi
-  out.points = limb_points(phi, person_, &jacobians[1], &jacobians[2]);
-  for (int p = 0; p < 3; ++p) out.point_cov[p] = jacobians[p] * cov * jacobians[p].transpose();
 }
 
 }  // namespace moccd

@@ -263,16 +263,6 @@ ActiveContourFit ActiveContourMethod::fit_at_scale(const Phi& start, int scale) 
   return result;
 }
 
-void ActiveContourMethod::fill_pose(const Phi& phi, const PhiCov& cov, TrackOutput& out) const {
-  out.phi = phi;
-  out.phi_cov = cov;
-  Mat3x9 jacobians[3];
-  jacobians[0].setZero();
-  jacobians[0].leftCols<3>().setIdentity();  // p1 is part of phi
-  out.points = limb_points(phi, person_, &jacobians[1], &jacobians[2]);
-  for (int p = 0; p < 3; ++p) out.point_cov[p] = jacobians[p] * cov * jacobians[p].transpose();
-}
-
 Status ActiveContourMethod::step(std::uint64_t frame_index, std::uint64_t timestamp_ns, const ImageView images[],
                                  TrackOutput& out) {
   out = TrackOutput{};
@@ -309,7 +299,7 @@ Status ActiveContourMethod::step(std::uint64_t frame_index, std::uint64_t timest
   if (decision.winner < 0) {
     out.state = TrackState::kLost;
     out.pose_valid = false;
-    fill_pose(start_[0], initial_cov_, out);
+    fill_pose(start_[0], initial_cov_, person_, out);
     for (int i = 0; i < n; ++i) filters_[i].reset(last_estimate_, initial_cov_);
     fresh_start_ = true;
     return Status::kOk;
@@ -329,7 +319,7 @@ Status ActiveContourMethod::step(std::uint64_t frame_index, std::uint64_t timest
   out.iterations = best.iterations;
   out.converged = best.converged;
   out.cameras_used = best.cameras_used;
-  fill_pose(best.phi, filters_[decision.winner].cov(), out);
+  fill_pose(best.phi, filters_[decision.winner].cov(), person_, out);
   return Status::kOk;
 }
 

@@ -143,7 +143,6 @@ class ActiveContourMethod : public TrackingMethod {
  private:
   struct Linearisation;
   bool linearise(const Phi& phi, int scale, Linearisation& lin) const;
-  void fill_pose(const Phi& phi, const PhiCov& cov, TrackOutput& out) const;
 
   ActiveContourParams params_;
   Rig rig_;
