@@ -219,9 +219,8 @@ output:
 health:
   stall_timeout_ms: 5000   # one emulated CPU tracks a frame in well over the board's 500 ms
   status_interval_ms: 200
-  max_skew_ms: 100         # vivid runs free (no trigger): half a period at 5 fps, as the pairing;
-                           # the daemon's default now follows the pairing (100 ms at 5 fps), so
-                           # this line is redundant: kept until a VM run without it has passed
+  # No max_skew_ms: vivid runs free (no trigger), and the screen's default follows the pairing
+  # (half a period, 100 ms at 5 fps), so a camera reopened out of phase rejoins the set.
 YAML
 }
 {
