@@ -33,6 +33,9 @@ else
   report="docs/results.md"
 fi
 suite="${suite%/}"
+# The ms per frame are wall times on cores other processes may share: the report gives the load
+# average at the start and at the end, as scripts/bench.sh does.
+load_start="$(cut -d' ' -f1-3 /proc/loadavg)"
 
 command -v python3 > /dev/null || { echo "reproduce-paper: python3 is needed (scripts/setup.sh installs it)" >&2; exit 1; }
 
@@ -97,9 +100,11 @@ for v in "${variants[@]}"; do
   fi
 done
 
+load_end="$(cut -d' ' -f1-3 /proc/loadavg)"
+
 python3 scripts/results-report.py --results "$results_dir" --suite "$suite" \
   --sequences "${#sequences[@]}" --commit "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" \
-  --short "$short" --out "$report"
+  --short "$short" --load-start "$load_start" --load-end "$load_end" --out "$report"
 echo "reproduce-paper: wrote $report"
 if [ "$failed" -ne 0 ]; then
   echo "reproduce-paper: $failed run(s) failed; $report says which" >&2

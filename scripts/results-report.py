@@ -65,6 +65,8 @@ def main():
     ap.add_argument("--sequences", type=int, required=True)
     ap.add_argument("--commit", default="unknown")
     ap.add_argument("--short", default="0")
+    ap.add_argument("--load-start", default="?", help="load average (1, 5, 15 min) before the runs")
+    ap.add_argument("--load-end", default="?", help="load average (1, 5, 15 min) after the runs")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
 
@@ -92,8 +94,10 @@ def main():
     if machine:
         w("- machine: %s, %d cores (%s %s)" % (machine.get("cpu", "?"), machine.get("cores", 0),
                                              platform.system(), platform.machine()))
+    w("- load average (1, 5, 15 min): %s at the start, %s at the end" % (a.load_start, a.load_end))
     w("- ms per frame: the median time of the method's tracking step per frame, reading files"
-      " excluded; sequences ran in parallel on the number of threads given, which shares the cores.")
+      " excluded; sequences ran in parallel on the number of threads given, which shares the cores;"
+      " it is wall time, so it grows with the load average above.")
     w("")
     w("## Side by side with the paper")
     w("")
