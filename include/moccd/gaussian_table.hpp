@@ -22,6 +22,8 @@ class GaussianTable {
       cdf_[i] = 0.5 * (1 + std::erf(u / std::sqrt(2.0)));
       density_[i] = std::exp(-0.5 * u * u) / std::sqrt(2 * 3.14159265358979323846);
     }
+    cdf_[kSize] = cdf_[kSize - 1];
+    density_[kSize] = density_[kSize - 1];
   }
 
   // Phi(u) and phi(u) of the standard normal.
@@ -51,8 +53,11 @@ class GaussianTable {
   }
 
  private:
-  Real cdf_[kSize];
-  Real density_[kSize];
+  // One entry more than the points, a copy of the last: the largest double below kRange
+  // (8 - 2^-50) gives u + kRange = 16 - 2^-50, which rounds to 16, so lookup() reads i + 1 = kSize
+  // (with f = 0).
+  Real cdf_[kSize + 1];
+  Real density_[kSize + 1];
 };
 
 // Built once, before main(), by the static initialisation of the library.

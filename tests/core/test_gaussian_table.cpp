@@ -1,11 +1,13 @@
 #include <cfenv>
 #include <cmath>
+#include <limits>
 
 #include "moccd/gaussian_table.hpp"
 
 #include <CppUTest/TestHarness.h>
 
 using moccd::gaussian_table;
+using moccd::GaussianTable;
 
 TEST_GROUP(GaussianTable){};
 
@@ -33,4 +35,27 @@ TEST(GaussianTable, SaturatesOutsideItsRange) {
   gaussian_table().lookup(std::nan(""), &cdf, &density);
   DOUBLES_EQUAL(0, cdf, 0);
   std::feclearexcept(FE_INVALID);
+}
+
+// The largest double below kRange: u + kRange rounds up to 2 kRange, so the index is the table's
+// last point and the interpolation reads the entry after it (with weight 0). A table laid before
+// infinities shows a read past its end as a NaN (0 times infinity), and the sanitizer build reports
+// it as an overflow of the global table.
+TEST(GaussianTable, TheLargestValueBelowTheRangeReadsNoEntryPastTheTable) {
+  const double u = std::nextafter(GaussianTable::kRange, 0.0);
+  CHECK(u < GaussianTable::kRange);
+  DOUBLES_EQUAL(GaussianTable::kSize - 1, (u + GaussianTable::kRange) * GaussianTable::kStepsPerUnit, 0);
+  struct Guarded {
+    GaussianTable table;
+    double after[4];
+  };
+  Guarded guarded;
+  for (double& a : guarded.after) a = std::numeric_limits<double>::infinity();
+  double cdf, density;
+  const GaussianTable* const tables[] = {&guarded.table, &gaussian_table()};
+  for (const GaussianTable* table : tables) {
+    table->lookup(u, &cdf, &density);
+    DOUBLES_EQUAL(1, cdf, 1e-15);
+    DOUBLES_EQUAL(0, density, 1e-14);
+  }
 }
