@@ -313,12 +313,8 @@ Status LibcameraCapture::start() {
   }
 
   const std::uint64_t interval_ns = frame_interval_ns(config_);
-  rules_.mode = config_.pairing;
-  rules_.tolerance_ns = pairing_tolerance_for(config_.tolerance_ns, interval_ns);
-  rules_.partner_timeout_ns =
-      config_.partner_timeout_ns != 0 ? config_.partner_timeout_ns : 2 * interval_ns;
-  rules_.min_cameras = config_.min_cameras_per_set != 0 ? config_.min_cameras_per_set
-                                                        : (e.count > 1 ? 2 : 1);
+  rules_ = pairing_rules_with_defaults(config_.pairing, config_.tolerance_ns, config_.partner_timeout_ns,
+                                       config_.min_cameras_per_set, e.count, interval_ns);
   const Status status = pool_.allocate(e.count, widths, heights, error_);
   if (!ok(status)) {
     stop();

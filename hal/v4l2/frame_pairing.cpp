@@ -1,5 +1,7 @@
 #include "v4l2/frame_pairing.hpp"
 
+#include "moccd/hal/capture.hpp"
+
 namespace moccd {
 namespace hal {
 namespace {
@@ -15,6 +17,17 @@ bool earlier(const PairingHead& a, const PairingHead& b, PairingMode mode) {
 }
 
 }  // namespace
+
+PairingRules pairing_rules_with_defaults(PairingMode mode, std::uint64_t tolerance_ns,
+                                         std::uint64_t partner_timeout_ns, int min_cameras,
+                                         int camera_count, std::uint64_t frame_interval_ns) {
+  PairingRules rules;
+  rules.mode = mode;
+  rules.tolerance_ns = pairing_tolerance_for(tolerance_ns, frame_interval_ns);
+  rules.partner_timeout_ns = partner_timeout_ns != 0 ? partner_timeout_ns : 2 * frame_interval_ns;
+  rules.min_cameras = min_cameras != 0 ? min_cameras : (camera_count > 1 ? 2 : 1);
+  return rules;
+}
 
 PairingDecision decide_pairing(const PairingHead heads[], int camera_count,
                                const PairingRules& rules, std::uint64_t now_ns) {

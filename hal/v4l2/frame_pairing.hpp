@@ -26,6 +26,14 @@ struct PairingRules {
   int min_cameras = 1;                   // smaller groups are discarded as unpaired
 };
 
+// The rules a streaming backend pairs by: the configured values, each 0 replaced by its default
+// for `camera_count` cameras at `frame_interval_ns`: the tolerance of pairing_tolerance_for()
+// (capture.hpp: half a frame interval), a partner timeout of two frame intervals, and sets of at
+// least two cameras in a rig of two or more (else one).
+PairingRules pairing_rules_with_defaults(PairingMode mode, std::uint64_t tolerance_ns,
+                                         std::uint64_t partner_timeout_ns, int min_cameras,
+                                         int camera_count, std::uint64_t frame_interval_ns);
+
 // The oldest waiting frame of one camera.
 struct PairingHead {
   bool expected = false;   // the camera is streaming and should deliver: wait for it

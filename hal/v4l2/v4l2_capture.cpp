@@ -69,12 +69,8 @@ Status V4l2Capture::start() {
     }
   }
   if (interval == 0) interval = kFallbackIntervalNs;
-  rules_.mode = config_.pairing;
-  rules_.tolerance_ns = pairing_tolerance_for(config_.tolerance_ns, interval);
-  rules_.partner_timeout_ns =
-      config_.partner_timeout_ns != 0 ? config_.partner_timeout_ns : 2 * interval;
-  rules_.min_cameras = config_.min_cameras_per_set != 0 ? config_.min_cameras_per_set
-                                                        : (config_.camera_count > 1 ? 2 : 1);
+  rules_ = pairing_rules_with_defaults(config_.pairing, config_.tolerance_ns, config_.partner_timeout_ns,
+                                       config_.min_cameras_per_set, config_.camera_count, interval);
   const Status status = pool_.allocate(config_.camera_count, widths, heights, error_);
   if (!ok(status)) {
     stop();

@@ -100,6 +100,15 @@ TEST_GROUP(LibcameraCompletedRequests) {
     requests.started();
   }
 
+  // start(), then the first instant (frame 0 of every camera) delivered and given back.
+  void start_past_the_first_set(int camera_timeout_ms = 1000) {
+    start(camera_timeout_ms);
+    complete_instant(0);
+    const FrameSet* set = nullptr;
+    CHECK(requests.acquire(&set, 100, error, stats) == Status::kOk);
+    pool.give_back(set);
+  }
+
   // Frame `sequence` of every camera in `cameras` (a bit mask), 1 ms apart.
   void complete_instant(std::uint32_t sequence, unsigned cameras = 7u) {
     for (int c = 0; c < kCameras; ++c) {
@@ -146,14 +155,11 @@ TEST(LibcameraCompletedRequests, FramesArePairedConvertedAndRequeuedWithoutHeap)
 }
 
 TEST(LibcameraCompletedRequests, AFailedFrameIsADropAndTheCameraGoesOn) {
-  start();
-  const FrameSet* set = nullptr;
-  complete_instant(0);
-  CHECK(requests.acquire(&set, 100, error, stats) == Status::kOk);
-  pool.give_back(set);
+  start_past_the_first_set();
   // Frame 1 of camera 1 failed (FrameMetadata::FrameError): its instant's set goes out without it.
   complete_instant(1, 5u);
   requests.complete(1, frame(1, 1, 1000 * kMs + kPeriod + kMs, RequestOutcome::Kind::kFrameError));
+  const FrameSet* set = nullptr;
   CHECK(requests.acquire(&set, 100, error, stats) == Status::kOk);
   CHECK(set->cameras[0].present);
   CHECK_FALSE(set->cameras[1].present);
@@ -174,17 +180,14 @@ TEST(LibcameraCompletedRequests, AFailedFrameIsADropAndTheCameraGoesOn) {
 }
 
 TEST(LibcameraCompletedRequests, ACancelledRequestIsReportedOnceNamingTheCameraAndTheOthersGoOn) {
-  start();
-  const FrameSet* set = nullptr;
-  complete_instant(0);
-  CHECK(requests.acquire(&set, 100, error, stats) == Status::kOk);
-  pool.give_back(set);
+  start_past_the_first_set();
   // libcamera could not queue camera 1's request to its device: it comes back cancelled.
   complete_instant(1, 5u);
   RequestOutcome cancelled;
   cancelled.kind = RequestOutcome::Kind::kCancelled;
   cancelled.buffer = 1;
   requests.complete(1, cancelled);
+  const FrameSet* set = nullptr;
   CHECK(requests.acquire(&set, 100, error, stats) == Status::kIoError);
   CHECK(set == nullptr);
   CHECK_TEXT(std::strstr(error.c_str(), kIds[1]) != nullptr, error.c_str());
@@ -213,11 +216,8 @@ TEST(LibcameraCompletedRequests, ACancelledRequestIsReportedOnceNamingTheCameraA
 }
 
 TEST(LibcameraCompletedRequests, ADisconnectARefusedRequeueAndASilentCameraNameTheirCamera) {
-  start(60);
+  start_past_the_first_set(60);
   const FrameSet* set = nullptr;
-  complete_instant(0);
-  CHECK(requests.acquire(&set, 100, error, stats) == Status::kOk);
-  pool.give_back(set);
   requests.disconnect(0);
   CHECK(requests.acquire(&set, 100, error, stats) == Status::kDeviceLost);
   CHECK_TEXT(std::strstr(error.c_str(), kIds[0]) != nullptr, error.c_str());

@@ -8,6 +8,7 @@ using moccd::hal::PairingDecision;
 using moccd::hal::PairingHead;
 using moccd::hal::PairingMode;
 using moccd::hal::PairingRules;
+using moccd::hal::pairing_rules_with_defaults;
 
 namespace {
 
@@ -114,4 +115,20 @@ TEST(FramePairing, SequenceModeSurvivesCounterWrap) {
   const PairingHead heads[] = {head(40, 0), head(8, 0xffffffffu), head(9, 0xffffffffu)};
   const PairingDecision d = decide_pairing(heads, 3, rules, 100 * kMs);
   LONGS_EQUAL(0x6, d.camera_mask);  // 0xffffffff precedes 0
+}
+
+TEST(FramePairing, ZeroConfiguredRulesTakeTheirDefaultsFromTheFrameInterval) {
+  const std::uint64_t interval = 33 * kMs;
+  const PairingRules rig = pairing_rules_with_defaults(PairingMode::kSequence, 0, 0, 0, 3, interval);
+  CHECK(rig.mode == PairingMode::kSequence);
+  UNSIGNED_LONGLONGS_EQUAL(interval / 2, rig.tolerance_ns);
+  UNSIGNED_LONGLONGS_EQUAL(2 * interval, rig.partner_timeout_ns);
+  LONGS_EQUAL(2, rig.min_cameras);
+  LONGS_EQUAL(1, pairing_rules_with_defaults(PairingMode::kTimestamp, 0, 0, 0, 1, interval).min_cameras);
+  // Configured values are kept as they are.
+  const PairingRules set = pairing_rules_with_defaults(PairingMode::kTimestamp, 5 * kMs, 90 * kMs, 3, 3, interval);
+  CHECK(set.mode == PairingMode::kTimestamp);
+  UNSIGNED_LONGLONGS_EQUAL(5 * kMs, set.tolerance_ns);
+  UNSIGNED_LONGLONGS_EQUAL(90 * kMs, set.partner_timeout_ns);
+  LONGS_EQUAL(3, set.min_cameras);
 }
