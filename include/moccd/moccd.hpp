@@ -110,7 +110,6 @@ class alignas(64) Moccd {
   struct CameraTerms {
     Real cost;
     int valid_samples;
-    int pixels;
   };
   // One sample point's pixels reduced to two scalars: the information along the normal,
   // sum (dm_v/dd)^2 / s_v, and the pull, sum (dm_v/dd)(I_v - m_v) / s_v. pull / information is
@@ -164,6 +163,8 @@ class alignas(64) Moccd {
     PixelReal density[capacity::kMaxPixelsPerNormal];
     PixelReal w_out[capacity::kMaxPixelsPerNormal];
     PixelReal w_in[capacity::kMaxPixelsPerNormal];
+    // Every pixel whose density is not 0 lies in j = first_slope..last_slope.
+    int first_slope = 0, last_slope = 0;
   };
   // Most sample points of a fit share a sigma (over half of them sit at the clamp min_sigma_px once
   // the covariance has contracted), so each distinct sigma is computed once: entries 0 and 1 are

@@ -265,6 +265,14 @@ void Moccd::compute_window_weights(Real sigma, WindowWeights& out) const {
     if (two_sided || j > 0) w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1) * distance_weight);
     if (two_sided || j < 0) w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1) * distance_weight);
   }
+  // Where the density is 0 (|d| >= GaussianTable::kRange sigma) a pixel adds exactly 0 to the
+  // normal sums, so accumulate leaves such pixels at the ends of the window out unless it wants
+  // the cost; found here once per window rather than for every sample point that uses it.
+  int first = -h, last = h;
+  while (first <= 0 && density[first] == 0) ++first;
+  while (last >= 0 && density[last] == 0) --last;
+  out.first_slope = first;
+  out.last_slope = last;
 }
 
 // Hanek's local statistics: for each sample point, weighted moments of the pixels confidently on
@@ -356,7 +364,6 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
   const CameraContour& contour = contours_[camera];
   terms.cost = 0;
   terms.valid_samples = 0;
-  terms.pixels = 0;
   for (int k = 0; k < contour.sample_count; ++k) {
     NormalSums& sums = normal_sums_[camera][k];
     sums = NormalSums{false, 0, 0, 0};
@@ -374,7 +381,6 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
     const PixelReal* density = weights.density + kMaxHalfWindow;
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
     PixelReal information = 0, pull = 0, cost = 0;
-    int pixels = 0;
     const auto add = [&](PixelReal v, PixelReal a, PixelReal a_density) {
       const PixelReal slope = contrast * a_density * inv_sigma;  // dm_v/dd = (m_out - m_in) a'(d)
       const PixelReal mean = a * mean_out + (1 - a) * mean_in;
@@ -384,15 +390,9 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
       information += slope * slope * inv_var;
       pull += slope * residual * inv_var;
       if (with_cost) cost += residual * residual * inv_var + std::log(var);
-      ++pixels;
     };
-    // Where the density is 0 (|d| >= GaussianTable::kRange sigma) a pixel adds exactly 0 to both
-    // sums; unless the cost is wanted, such pixels at the ends of the window are only counted.
-    int first = -h, last = h;
-    if (!with_cost) {
-      while (first <= 0 && density[first] == 0) pixels += centre[first++] >= 0 ? 1 : 0;
-      while (last >= 0 && density[last] == 0) pixels += centre[last--] >= 0 ? 1 : 0;
-    }
+    const int first = with_cost ? -h : weights.first_slope;
+    const int last = with_cost ? h : weights.last_slope;
     for (int j = first; j <= last; ++j) {
       const PixelReal v = centre[j];
       if (v >= 0) add(v, assignment[j], density[j]);
@@ -400,7 +400,6 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
     sums.information = information;
     sums.pull = pull;
     terms.cost += cost;
-    terms.pixels += pixels;
     sums.used = sums.information > 0;
     if (sums.used) ++terms.valid_samples;
   }
