@@ -7,6 +7,7 @@
 
 #include "moccd/angles.hpp"
 #include "moccd/gaussian_table.hpp"
+#include "moccd/quadratic_form.hpp"
 
 namespace moccd {
 
@@ -178,7 +179,7 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
     half_window_[camera][k] = 0;
     if (!s.valid) continue;
     const Row9 row = s.normal.transpose() * s.jacobian;
-    const Real variance = row * cov * row.transpose();
+    const Real variance = quadratic_form(row, cov);
     if (!std::isfinite(variance)) return false;
     const Real sigma =
         std::clamp(std::sqrt(std::max<Real>(0, variance)), params_.min_sigma_px, params_.max_sigma_px);
