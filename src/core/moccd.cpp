@@ -254,7 +254,9 @@ void Moccd::compute_window_weights(Real sigma, WindowWeights& out) const {
   PixelReal* density = out.density + kMaxHalfWindow;
   PixelReal* w_out = out.w_out + kMaxHalfWindow;
   PixelReal* w_in = out.w_in + kMaxHalfWindow;
-  for (int j = -h; j <= h; ++j) {
+  // Pixel j's weights; outer and inner say whether it may count for that side at all, which is
+  // known per half of the window, so the loops below test it once rather than for every pixel.
+  const auto weigh = [&](int j, bool outer, bool inner) {
     const Real d = j * params_.pixel_step;
     Real a, a_density;
     table.lookup(d * inv_sigma, &a, &a_density);
@@ -262,9 +264,16 @@ void Moccd::compute_window_weights(Real sigma, WindowWeights& out) const {
     density[j] = static_cast<PixelReal>(a_density);
     w_out[j] = w_in[j] = 0;
     const Real distance_weight = table.bell(d * inv_sigma_hat) - cut;
-    if (distance_weight <= 0) continue;
-    if (two_sided || j > 0) w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1) * distance_weight);
-    if (two_sided || j < 0) w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1) * distance_weight);
+    if (distance_weight <= 0) return;
+    if (outer) w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1) * distance_weight);
+    if (inner) w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1) * distance_weight);
+  };
+  if (two_sided) {
+    for (int j = -h; j <= h; ++j) weigh(j, true, true);
+  } else {
+    for (int j = -h; j < 0; ++j) weigh(j, false, true);
+    weigh(0, false, false);
+    for (int j = 1; j <= h; ++j) weigh(j, true, false);
   }
   // Where the density is 0 (|d| >= GaussianTable::kRange sigma) a pixel adds exactly 0 to the
   // normal sums, so accumulate leaves such pixels at the ends of the window out unless it wants
