@@ -102,10 +102,10 @@ class alignas(64) Moccd {
     Real mean_out, mean_in;  // side 1 (out of the silhouette, d > 0) and side 2 (the limb)
     Real var_out, var_in;
   };
-  // Raw weighted moments of one side at one sample point, before smoothing along the curve.
-  struct Moments {
-    Real w, wi, wii;
-  };
+  // Raw weighted moments of both sides at one sample point, before smoothing along the curve:
+  // sum w, sum w I and sum w I^2 of the outer side, then of the inner side.
+  enum MomentSum { kOutW, kOutWI, kOutWII, kInW, kInWI, kInWII, kMomentSums };
+  using MomentSums = Eigen::Array<Real, kMomentSums, 1>;
   // What one camera's pixels say in one iteration; its sample points' sums are in normal_sums_.
   struct CameraTerms {
     Real cost;
@@ -140,8 +140,9 @@ class alignas(64) Moccd {
   LimbContour limb_;
   MoccdResult result_;
 
-  // Weights of the smoothing along the curve, exp(-i / smoothing_samples) for i = 0..reach.
-  Real smoothing_kernel_[capacity::kMaxSamplePoints] = {};
+  // Weights of the smoothing along the curve, exp(-|i| / smoothing_samples) at reach + i for
+  // i = -reach..reach.
+  Real smoothing_kernel_[2 * capacity::kMaxSamplePoints - 1] = {};
   int smoothing_reach_ = 0;
 
   CameraContour contours_[capacity::kMaxCameras];
@@ -173,7 +174,7 @@ class alignas(64) Moccd {
   static constexpr int kFixedWindowWeights = 2;
   WindowWeights window_weights_[kFixedWindowWeights + capacity::kMaxSamplePoints];
   int weights_of_[capacity::kMaxSamplePoints];  // sample point -> entry of window_weights_
-  Moments moments_[2][capacity::kMaxSamplePoints];
+  MomentSums moments_[capacity::kMaxSamplePoints];
   SideStats stats_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   NormalSums normal_sums_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   Real displacement_scratch_[capacity::kMaxCameras * capacity::kMaxSamplePoints];

@@ -157,7 +157,10 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
   const Real scale = params.smoothing_samples;
   smoothing_reach_ = std::min(capacity::kMaxSamplePoints - 1,
                               scale > 0 ? static_cast<int>(std::ceil(3 * scale)) : 0);
-  for (int i = 0; i <= smoothing_reach_; ++i) smoothing_kernel_[i] = scale > 0 ? std::exp(-i / scale) : 1;
+  for (int i = 0; i <= smoothing_reach_; ++i) {
+    const Real w = scale > 0 ? std::exp(-i / scale) : 1;
+    smoothing_kernel_[smoothing_reach_ + i] = smoothing_kernel_[smoothing_reach_ - i] = w;
+  }
   compute_window_weights(params.min_sigma_px, window_weights_[0]);
   compute_window_weights(params.max_sigma_px, window_weights_[1]);
   return limb_.configure(person, params.samples_per_camera, error);
@@ -294,8 +297,8 @@ void Moccd::local_statistics(int camera) {
   int next_entry = kFixedWindowWeights;
   int last_entry = 0;
   for (int k = 0; k < n; ++k) {
-    moments_[0][k] = Moments{0, 0, 0};
-    moments_[1][k] = Moments{0, 0, 0};
+    MomentSums& moments = moments_[k];
+    moments.setZero();
     weights_of_[k] = 0;
     const int h = half_window_[camera][k];
     if (h == 0) continue;
@@ -335,32 +338,31 @@ void Moccd::local_statistics(int camera) {
         add_moments(w_in[j], v, in_w, in_wi, in_wii);
       }
     }
-    moments_[0][k] = Moments{out_w, out_wi, out_wii};
-    moments_[1][k] = Moments{in_w, in_wi, in_wii};
+    moments[kOutW] = out_w;
+    moments[kOutWI] = out_wi;
+    moments[kOutWII] = out_wii;
+    moments[kInW] = in_w;
+    moments[kInWI] = in_wi;
+    moments[kInWII] = in_wii;
   }
 
-  // Smoothing along the curve with an exponential kernel over the sample index.
+  // Smoothing along the curve with an exponential kernel over the sample index. The six sums of a
+  // point are one vector, added as such (the same operations on each sum as one at a time).
   const int reach = smoothing_reach_;
+  const Real* kernel = smoothing_kernel_ + reach;  // kernel[j - k]
   for (int k = 0; k < n; ++k) {
     SideStats& st = stats_[camera][k];
-    Moments sum[2] = {{0, 0, 0}, {0, 0, 0}};
+    MomentSums sum = MomentSums::Zero();
     const int lo = std::max(0, k - reach);
     const int hi = std::min(n - 1, k + reach);
-    for (int j = lo; j <= hi; ++j) {
-      const Real w = smoothing_kernel_[std::abs(j - k)];
-      for (int side = 0; side < 2; ++side) {
-        sum[side].w += w * moments_[side][j].w;
-        sum[side].wi += w * moments_[side][j].wi;
-        sum[side].wii += w * moments_[side][j].wii;
-      }
-    }
-    st.valid = half_window_[camera][k] > 0 && sum[0].w > 0 && sum[1].w > 0;
+    for (int j = lo; j <= hi; ++j) sum += kernel[j - k] * moments_[j];
+    st.valid = half_window_[camera][k] > 0 && sum[kOutW] > 0 && sum[kInW] > 0;
     if (!st.valid) continue;
-    st.mean_out = sum[0].wi / sum[0].w;
-    st.mean_in = sum[1].wi / sum[1].w;
-    st.var_out = std::max<Real>(0, sum[0].wii / sum[0].w - st.mean_out * st.mean_out) +
+    st.mean_out = sum[kOutWI] / sum[kOutW];
+    st.mean_in = sum[kInWI] / sum[kInW];
+    st.var_out = std::max<Real>(0, sum[kOutWII] / sum[kOutW] - st.mean_out * st.mean_out) +
                  params_.variance_floor;
-    st.var_in = std::max<Real>(0, sum[1].wii / sum[1].w - st.mean_in * st.mean_in) +
+    st.var_in = std::max<Real>(0, sum[kInWII] / sum[kInW] - st.mean_in * st.mean_in) +
                 params_.variance_floor;
   }
 }
