@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "moccd/angles.hpp"
@@ -51,7 +52,7 @@ bool sample_bilinear(const ImageView& image, Real x, Real y, Real inv_max, float
 // value, kSaturatedPixel where it is at or above saturation. Returns the number clipped. Three
 // passes, so that the compiler vectorises the first and the last (SSE2, NEON) while every pixel
 // gets the operations of bilinear() in its order: positions, the four pixels around each (a
-// gather, which stays scalar), the interpolation.
+// gather, which stays scalar: two loads of two pixels), the interpolation.
 int sample_inside(const ImageView& image, Real px, Real py, Real nx, Real ny, Real step, int first,
                   int count, PixelReal inv_max, float saturation, float* out) {
   constexpr int kMax = capacity::kMaxPixelsPerNormal;
@@ -68,17 +69,20 @@ int sample_inside(const ImageView& image, Real px, Real py, Real nx, Real ny, Re
     fy[i] = static_cast<PixelReal>(y - y0);
     offset_of[i] = y0 * stride + x0;
   }
-  std::int32_t p00[kMax], p01[kMax], p10[kMax], p11[kMax];
+  // The two pixels of each row of the cell are neighbours in memory: one 32-bit load a row, the
+  // first pixel in its low half (little-endian targets).
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "pixel pairs are read little-endian");
+  std::uint32_t top[kMax], bottom[kMax];
   for (int i = 0; i < count; ++i) {
     const std::uint16_t* p = image.pixels + offset_of[i];
-    p00[i] = p[0];
-    p01[i] = p[1];
-    p10[i] = p[stride];
-    p11[i] = p[stride + 1];
+    std::memcpy(&top[i], p, sizeof(std::uint32_t));
+    std::memcpy(&bottom[i], p + stride, sizeof(std::uint32_t));
   }
   int clipped = 0;
   for (int i = 0; i < count; ++i) {
-    const float value = bilinear<PixelReal>(p00[i], p01[i], p10[i], p11[i], fx[i], fy[i], inv_max);
+    const int p00 = static_cast<int>(top[i] & 0xffffu), p01 = static_cast<int>(top[i] >> 16);
+    const int p10 = static_cast<int>(bottom[i] & 0xffffu), p11 = static_cast<int>(bottom[i] >> 16);
+    const float value = bilinear<PixelReal>(p00, p01, p10, p11, fx[i], fy[i], inv_max);
     const bool at_limit = value >= saturation;
     clipped += at_limit ? 1 : 0;
     out[i] = at_limit ? kSaturatedPixel : value;
