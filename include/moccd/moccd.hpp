@@ -178,6 +178,10 @@ class alignas(64) Moccd {
   SideStats stats_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   NormalSums normal_sums_[capacity::kMaxCameras][capacity::kMaxSamplePoints];
   Real displacement_scratch_[capacity::kMaxCameras * capacity::kMaxSamplePoints];
+  // assemble_normal_equations' rank-1 terms: each used sample point's row -n^T J, and the same
+  // times the point's weight and information.
+  Real hessian_rows_[capacity::kMaxCameras * capacity::kMaxSamplePoints][kPhiDim];
+  Real hessian_scaled_rows_[capacity::kMaxCameras * capacity::kMaxSamplePoints][kPhiDim];
   bool camera_active_[capacity::kMaxCameras] = {};
   PhiCov data_hessian_ = PhiCov::Zero();
   Phi data_gradient_ = Phi::Zero();

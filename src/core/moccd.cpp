@@ -429,7 +429,6 @@ void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
 // (depth, tilt) to compromise with it. This is iteratively reweighted least squares as edge-based
 // trackers use it (RAPiD and its successors).
 void Moccd::assemble_normal_equations(const Rig& rig) {
-  data_hessian_.setZero();
   data_gradient_.setZero();
   Real cut = 0;  // 0: every point weighs 1
   if (params_.robust_tukey_c > 0) {
@@ -447,6 +446,7 @@ void Moccd::assemble_normal_equations(const Rig& rig) {
       cut = params_.robust_tukey_c * scale;
     }
   }
+  int terms = 0;
   for (int c = 0; c < camera_count(rig); ++c) {
     if (!camera_active_[c]) continue;
     const CameraContour& contour = contours_[c];
@@ -461,9 +461,27 @@ void Moccd::assemble_normal_equations(const Rig& rig) {
       if (sums.weight == 0) continue;
       const ContourSample& s = contour.samples[k];
       const Row9 row = -(s.normal.transpose() * s.jacobian);
-      data_hessian_.noalias() += (sums.weight * sums.information) * row.transpose() * row;
       data_gradient_.noalias() -= (sums.weight * sums.pull) * row.transpose();
+      const Real scale = sums.weight * sums.information;
+      for (int i = 0; i < kPhiDim; ++i) {
+        hessian_rows_[terms][i] = row(i);
+        hessian_scaled_rows_[terms][i] = scale * row(i);
+      }
+      ++terms;
     }
+  }
+  // H = sum of (scale row^T) row over the terms, each entry summed as Eigen adds such outer
+  // products (entry (i, j) plus row_j times the scaled row_i) in the same order of terms, but
+  // column by column, so that a column's sums stay in registers rather than all of H being
+  // loaded and stored for every term.
+  for (int j = 0; j < kPhiDim; ++j) {
+    Real column[kPhiDim] = {};
+    for (int t = 0; t < terms; ++t) {
+      const Real factor = hessian_rows_[t][j];
+      const Real* scaled = hessian_scaled_rows_[t];
+      for (int i = 0; i < kPhiDim; ++i) column[i] += factor * scaled[i];
+    }
+    for (int i = 0; i < kPhiDim; ++i) data_hessian_(i, j) = column[i];
   }
 }
 
