@@ -14,6 +14,8 @@ v4l2:
   width: 640            # omit width and height to keep the devices' current size
   height: 480
   fps: 30               # frame interval requested from every camera
+  # pairing_tolerance_ms: 2     # frames of one set lie within this of each other (default: half
+                                # the frame interval; set it for cameras on a common trigger)
 
 libcamera:
   cameras: [any, any, any]   # libcamera camera ids in rig order ('cam --list' shows them);
@@ -21,6 +23,7 @@ libcamera:
   width: 640            # omit width and height for the pipeline's default size
   height: 480
   fps: 30               # through FrameDurationLimits, where the camera has that control
+  # pairing_tolerance_ms: 2     # as for v4l2
 
 file:
   sequence: /var/lib/moccd/sequences/s01   # a folder in the sequence format (dataset-format.md)

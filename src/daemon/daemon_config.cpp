@@ -178,6 +178,13 @@ void read_moccd(Reader& r, const YAML::Node& node, MoccdParams& params) {
   }
 }
 
+// A backend's pairing tolerance, set where the cameras share a trigger (their timestamps then lie
+// far closer than half a frame interval, the default); the camera screen's default follows it.
+std::uint64_t pairing_tolerance_ns(Reader& r, const YAML::Node& backend, const std::string& name) {
+  const double ms = r.real(backend["pairing_tolerance_ms"], name + ".pairing_tolerance_ms", 0.01, 10000);
+  return static_cast<std::uint64_t>(ms * 1e6);
+}
+
 void read_faults(Reader& r, const YAML::Node& list, hal::FaultPlan& plan) {
   struct Kind {
     const char* name;
@@ -286,7 +293,7 @@ void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
     if (const YAML::Node list = f["faults"]) read_faults(r, list, c.faults);
   }
   if (const YAML::Node v = root["v4l2"]) {
-    r.known_keys(v, "v4l2", {"devices", "width", "height", "fps"});
+    r.known_keys(v, "v4l2", {"devices", "width", "height", "fps", "pairing_tolerance_ms"});
     if (const YAML::Node d = v["devices"]) {
       if (!d.IsSequence() || d.size() < 1 || d.size() > static_cast<std::size_t>(capacity::kMaxCameras))
         r.fail("v4l2.devices", "must be a list of 1 to 3 device paths");
@@ -305,9 +312,10 @@ void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
       c.v4l2.interval_numerator = 1;
       c.v4l2.interval_denominator = static_cast<std::uint32_t>(r.integer(v["fps"], "v4l2.fps", 1, 240));
     }
+    if (v["pairing_tolerance_ms"]) c.v4l2.tolerance_ns = pairing_tolerance_ns(r, v, "v4l2");
   }
   if (const YAML::Node l = root["libcamera"]) {
-    r.known_keys(l, "libcamera", {"cameras", "width", "height", "fps"});
+    r.known_keys(l, "libcamera", {"cameras", "width", "height", "fps", "pairing_tolerance_ms"});
     const YAML::Node ids = l["cameras"];
     if (!ids || !ids.IsSequence() || ids.size() < 1 || ids.size() > static_cast<std::size_t>(capacity::kMaxCameras))
       r.fail("libcamera.cameras", "must be a list of 1 to 3 camera ids (any: the next camera libcamera lists)");
@@ -326,6 +334,7 @@ void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
       c.libcamera.interval_numerator = 1;
       c.libcamera.interval_denominator = static_cast<std::uint32_t>(r.integer(l["fps"], "libcamera.fps", 1, 240));
     }
+    if (l["pairing_tolerance_ms"]) c.libcamera.tolerance_ns = pairing_tolerance_ns(r, l, "libcamera");
     c.have_libcamera = true;
   }
   if (const YAML::Node f = root["rig_format"]) {

@@ -201,6 +201,34 @@ TEST(DaemonConfig, TheScreenFollowsThePairingToleranceOfTheFrameRate) {
   UNSIGNED_LONGLONGS_EQUAL(0, configured_pairing_tolerance_ns(config));
 }
 
+// Cameras on a common trigger pair far tighter than half a period: the config says so, and the
+// screen's default and its refusal follow that tolerance.
+TEST(DaemonConfig, APairingToleranceFromTheConfigSetsTheScreen) {
+  const std::string v4l2 = "version: 1\nhal: v4l2\nv4l2:\n  devices: [/dev/video0]\n  fps: 5\n"
+                           "  pairing_tolerance_ms: 2\nrig: /etc/moccd/rig.yaml\n"
+                           "person: {forearm_length: 0.27, hand_length: 0.19}\n"
+                           "initial_pose: [-0.2, 0.0, 1.2, 0.0, 0.0, 0.0, 0.0, 0.045, 0.042]\n"
+                           "output: {key_file: /etc/moccd/moccd.key}\n";
+  CHECK_TEXT(ok(load_text(v4l2, config, error)), error.c_str());
+  UNSIGNED_LONGLONGS_EQUAL(2000000, config.v4l2.tolerance_ns);
+  UNSIGNED_LONGLONGS_EQUAL(2000000, configured_pairing_tolerance_ns(config));
+  CHECK_TEXT(ok(validate_daemon_config(config, false, error)), error.c_str());
+  // 5 ms would be refused at 5 fps without the key (half a period: 100 ms); with it, it is wider.
+  CHECK_TEXT(ok(load_text(v4l2 + "health:\n  max_skew_ms: 5\n", config, error)), error.c_str());
+  CHECK_TEXT(ok(validate_daemon_config(config, false, error)), error.c_str());
+  CHECK(ok(load_text(v4l2 + "health:\n  max_skew_ms: 1\n", config, error)));
+  CHECK(!ok(validate_daemon_config(config, false, error)));
+  STRCMP_CONTAINS("tighter than the capture's pairing tolerance of 2 ms", error.c_str());
+
+  CHECK_TEXT(ok(load_text("version: 1\nlibcamera:\n  cameras: [any]\n  pairing_tolerance_ms: 0.5\n", config, error)),
+             error.c_str());
+  UNSIGNED_LONGLONGS_EQUAL(500000, config.libcamera.tolerance_ns);
+  CHECK(!ok(load_text("version: 1\nv4l2:\n  pairing_tolerance_ms: 0\n", config, error)));
+  STRCMP_CONTAINS("v4l2.pairing_tolerance_ms", error.c_str());
+  CHECK(!ok(load_text("version: 1\nlibcamera:\n  cameras: [any]\n  pairing_tolerance_ms: soon\n", config, error)));
+  STRCMP_CONTAINS("libcamera.pairing_tolerance_ms", error.c_str());
+}
+
 // An explicit health.max_skew_ms tighter than the pairing would leave a camera that reconnects
 // out of phase out for good: refused, saying so. As wide as the pairing or wider is allowed.
 TEST(DaemonConfig, AMaxSkewTighterThanThePairingIsRefused) {
