@@ -180,7 +180,7 @@ void read_moccd(Reader& r, const YAML::Node& node, MoccdParams& params) {
 
 // A backend's pairing tolerance, set where the cameras share a trigger (their timestamps then lie
 // far closer than half a frame interval, the default); the camera screen's default follows it.
-std::uint64_t pairing_tolerance_ns(Reader& r, const YAML::Node& backend, const std::string& name) {
+std::uint64_t read_pairing_tolerance_ns(Reader& r, const YAML::Node& backend, const std::string& name) {
   const double ms = r.real(backend["pairing_tolerance_ms"], name + ".pairing_tolerance_ms", 0.01, 10000);
   return static_cast<std::uint64_t>(ms * 1e6);
 }
@@ -312,7 +312,7 @@ void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
       c.v4l2.interval_numerator = 1;
       c.v4l2.interval_denominator = static_cast<std::uint32_t>(r.integer(v["fps"], "v4l2.fps", 1, 240));
     }
-    if (v["pairing_tolerance_ms"]) c.v4l2.tolerance_ns = pairing_tolerance_ns(r, v, "v4l2");
+    if (v["pairing_tolerance_ms"]) c.v4l2.tolerance_ns = read_pairing_tolerance_ns(r, v, "v4l2");
   }
   if (const YAML::Node l = root["libcamera"]) {
     r.known_keys(l, "libcamera", {"cameras", "width", "height", "fps", "pairing_tolerance_ms"});
@@ -334,7 +334,7 @@ void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
       c.libcamera.interval_numerator = 1;
       c.libcamera.interval_denominator = static_cast<std::uint32_t>(r.integer(l["fps"], "libcamera.fps", 1, 240));
     }
-    if (l["pairing_tolerance_ms"]) c.libcamera.tolerance_ns = pairing_tolerance_ns(r, l, "libcamera");
+    if (l["pairing_tolerance_ms"]) c.libcamera.tolerance_ns = read_pairing_tolerance_ns(r, l, "libcamera");
     c.have_libcamera = true;
   }
   if (const YAML::Node f = root["rig_format"]) {

@@ -165,11 +165,12 @@ TEST(DaemonConfig, TheExampleIsValid) {
 
 namespace {
 
-// A sensor head's configuration with two V4L2 cameras at `fps`, and `health` (YAML lines).
-std::string sensor_config(int fps, const std::string& health = "") {
+// A sensor head's configuration with two V4L2 cameras at `fps`, `health` (YAML lines) and more
+// keys of the v4l2 section (`v4l2_extra`, YAML lines).
+std::string sensor_config(int fps, const std::string& health = "", const std::string& v4l2_extra = "") {
   return "version: 1\nhal: v4l2\nv4l2:\n  devices: [/dev/video0, /dev/video1]\n  fps: " +
-         std::to_string(fps) +
-         "\nrig: /etc/moccd/rig.yaml\nperson: {forearm_length: 0.27, hand_length: 0.19}\n"
+         std::to_string(fps) + "\n" + v4l2_extra +
+         "rig: /etc/moccd/rig.yaml\nperson: {forearm_length: 0.27, hand_length: 0.19}\n"
          "initial_pose: [-0.2, 0.0, 1.2, 0.0, 0.0, 0.0, 0.0, 0.045, 0.042]\n"
          "output: {key_file: /etc/moccd/moccd.key}\n" +
          (health.empty() ? "" : "health:\n" + health);
@@ -204,19 +205,15 @@ TEST(DaemonConfig, TheScreenFollowsThePairingToleranceOfTheFrameRate) {
 // Cameras on a common trigger pair far tighter than half a period: the config says so, and the
 // screen's default and its refusal follow that tolerance.
 TEST(DaemonConfig, APairingToleranceFromTheConfigSetsTheScreen) {
-  const std::string v4l2 = "version: 1\nhal: v4l2\nv4l2:\n  devices: [/dev/video0]\n  fps: 5\n"
-                           "  pairing_tolerance_ms: 2\nrig: /etc/moccd/rig.yaml\n"
-                           "person: {forearm_length: 0.27, hand_length: 0.19}\n"
-                           "initial_pose: [-0.2, 0.0, 1.2, 0.0, 0.0, 0.0, 0.0, 0.045, 0.042]\n"
-                           "output: {key_file: /etc/moccd/moccd.key}\n";
-  CHECK_TEXT(ok(load_text(v4l2, config, error)), error.c_str());
+  const std::string tolerance = "  pairing_tolerance_ms: 2\n";
+  CHECK_TEXT(ok(load_text(sensor_config(5, "", tolerance), config, error)), error.c_str());
   UNSIGNED_LONGLONGS_EQUAL(2000000, config.v4l2.tolerance_ns);
   UNSIGNED_LONGLONGS_EQUAL(2000000, configured_pairing_tolerance_ns(config));
   CHECK_TEXT(ok(validate_daemon_config(config, false, error)), error.c_str());
   // 5 ms would be refused at 5 fps without the key (half a period: 100 ms); with it, it is wider.
-  CHECK_TEXT(ok(load_text(v4l2 + "health:\n  max_skew_ms: 5\n", config, error)), error.c_str());
+  CHECK_TEXT(ok(load_text(sensor_config(5, "  max_skew_ms: 5\n", tolerance), config, error)), error.c_str());
   CHECK_TEXT(ok(validate_daemon_config(config, false, error)), error.c_str());
-  CHECK(ok(load_text(v4l2 + "health:\n  max_skew_ms: 1\n", config, error)));
+  CHECK(ok(load_text(sensor_config(5, "  max_skew_ms: 1\n", tolerance), config, error)));
   CHECK(!ok(validate_daemon_config(config, false, error)));
   STRCMP_CONTAINS("tighter than the capture's pairing tolerance of 2 ms", error.c_str());
 

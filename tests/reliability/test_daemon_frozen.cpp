@@ -111,14 +111,20 @@ void run_fault(const hal::FaultEvent& fault, FrozenRun& run) {
   run.snapshot = pipeline->snapshot();
 }
 
+// A fault of `kind` on `camera` over frames first..last.
+hal::FaultEvent fault(hal::FaultKind kind, int camera, int first, int last, std::int64_t value = 0) {
+  hal::FaultEvent event;
+  event.kind = kind;
+  event.camera = camera;
+  event.first_frame = first;
+  event.last_frame = last;
+  event.value = value;
+  return event;
+}
+
 // Replays the sequence through the daemon's pipeline with `camera` (-1: all) frozen.
 void run_frozen(int camera, FrozenRun& run) {
-  hal::FaultEvent freeze;
-  freeze.kind = hal::FaultKind::kFreeze;
-  freeze.camera = camera;
-  freeze.first_frame = kFreezeFirst;
-  freeze.last_frame = kFreezeLast;
-  run_fault(freeze, run);
+  run_fault(fault(hal::FaultKind::kFreeze, camera, kFreezeFirst, kFreezeLast), run);
 }
 
 // What holds for every run: each frame published once, tracking up to frame `good_until` (the
@@ -206,27 +212,17 @@ void check_left_out(const FrozenRun& run, int camera) {
 }  // namespace
 
 TEST(DaemonCameraScreen, ACameraOfNoiseIsLeftOut) {
-  hal::FaultEvent noise;
-  noise.kind = hal::FaultKind::kNoise;
-  noise.camera = 2;
-  noise.first_frame = kFaultFirst;
-  noise.last_frame = kFaultLast;
   FrozenRun run;
-  run_fault(noise, run);
+  run_fault(fault(hal::FaultKind::kNoise, 2, kFaultFirst, kFaultLast), run);
   check_left_out(run, 2);
   UNSIGNED_LONGLONGS_EQUAL(kFaultLast - kFaultFirst + 1, run.snapshot.unstructured_images);
   UNSIGNED_LONGLONGS_EQUAL(0, run.snapshot.skewed_images + run.snapshot.frozen_images);
 }
 
 TEST(DaemonCameraScreen, ACameraStampedApartIsLeftOut) {
-  hal::FaultEvent skew;
-  skew.kind = hal::FaultKind::kTimestampOffset;
-  skew.camera = 1;
-  skew.first_frame = kFaultFirst;
-  skew.last_frame = kFaultLast;
-  skew.value = 30000000;  // 30 ms, beyond the default 20 ms (half the 25 fps replay's interval)
+  // 30 ms, beyond the default 20 ms (half the 25 fps replay's interval).
   FrozenRun run;
-  run_fault(skew, run);
+  run_fault(fault(hal::FaultKind::kTimestampOffset, 1, kFaultFirst, kFaultLast, 30000000), run);
   check_left_out(run, 1);
   UNSIGNED_LONGLONGS_EQUAL(kFaultLast - kFaultFirst + 1, run.snapshot.skewed_images);
   UNSIGNED_LONGLONGS_EQUAL(0, run.snapshot.unstructured_images + run.snapshot.frozen_images);
