@@ -54,6 +54,8 @@ person:
 # [p1x, p1y, p1z, alpha1, beta1, alpha2, beta2, r1, r4], world frame of the rig.
 initial_pose: [0.10, -0.05, 1.20, 0.05, 1.70, 0.02, 1.65, 0.045, 0.042]
 
+# `moccd-eval --config FILE` reads this section alone, and its `--set KEY=VALUE` takes the same
+# dotted keys (e.g. tracker.moccd.max_iterations=10), so a setting can be evaluated before it runs.
 tracker:
   filters: [ca, cv, cp]        # the bank: any of cp (constant position), cv (velocity), ca (acceleration)
   parallel_instances: true     # run the MOCCD instances on worker threads (one per extra filter)

@@ -294,8 +294,15 @@ def main():
           f"frame ({100 * (fm / dm - 1):+.1f} %); accuracy: see [Float against double](#float-against-double) | yes |")
     else:
         w("| float against double, speed and accuracy | not measured (no float build ran) | no |")
-    w("| the accuracy/speed curve of K, window, iterations | the time curves are below; accuracy only as the "
-      "share of frames in state tracking on this one sequence, not the evaluation's error figures | partly |")
+    curve_rows = os.path.join(d, "curve", "rows.txt")
+    if os.path.exists(curve_rows):
+        with open(curve_rows) as f:
+            settings = sum(1 for _ in f)
+        w(f"| the accuracy/speed curve of K, window, iterations | the standard suite evaluated at {settings} "
+          "settings, one parameter at a time: see [Accuracy against speed](#accuracy-against-speed) | yes |")
+    else:
+        w("| the accuracy/speed curve of K, window, iterations | the time curves are below; the evaluation "
+          "at other settings did not run (no standard suite) | partly |")
     w("")
     m1 = bench.seconds("BM_MachineTwoJobs/1/real_time", "real")
     m2 = bench.seconds("BM_MachineTwoJobs/2/real_time", "real")
@@ -621,6 +628,15 @@ def main():
                           "double), so nothing pays for its rounding."))
     else:
         w("Not measured: the float build did not run (see scripts/bench.sh).")
+    w("")
+    curve = os.path.join(d, "curve", "section.md")
+    if os.path.exists(curve):
+        with open(curve) as f:  # written by scripts/bench-curve.py from the runs of bench-curve.sh
+            L.extend(f.read().rstrip("\n").split("\n"))
+    else:
+        w("## Accuracy against speed")
+        w("")
+        w("Not measured: scripts/bench-curve.sh did not run.")
     w("")
     w("## Working memory")
     w("")

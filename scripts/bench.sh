@@ -11,8 +11,8 @@
 #   --long-frames N   frames of the long run, the replay looped (default 900)
 #   --no-aarch64      skip the cross build and its instruction counts under qemu
 #   --suite DIR       rendered standard suite (scripts/make-benchmark.sh) on which the float build's
-#                     accuracy is compared with the double build's (default out/benchmark; skipped
-#                     when it holds no complete sequence)
+#                     accuracy is compared with the double build's and the accuracy/speed curve is
+#                     run (default out/benchmark; skipped when it holds no complete sequence)
 # Run it on a machine as quiet as you can get: the report records the load average at start and
 # end. Timed runs are not niced.
 set -euo pipefail
@@ -141,6 +141,11 @@ if [ "${#suite_dirs[@]}" -gt 0 ]; then
       --json "$precision/eval.$kind.json" "${suite_dirs[@]}" > "$precision/eval.$kind.txt" 2>&1
   done
 fi
+
+# Accuracy against speed (issue 10): the standard suite at a few settings of K, the window and the
+# iterations around the defaults, one sequence at a time for the per-frame times.
+echo "bench: accuracy against speed on $suite (scripts/bench-curve.sh, about ten suite runs)"
+scripts/bench-curve.sh --suite "$suite" --threads 1 --out "$out/curve" > "$out/curve.log" 2>&1
 
 # The board's build: the same frame loop, cross-compiled, run under qemu-aarch64 with a small
 # instruction-counting plugin (scripts/qemu-insn-count.c; qemu has no callgrind). The count is of

@@ -8,184 +8,25 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
-#include <cmath>
+#include <cstdio>
 #include <cstring>
-#include <initializer_list>
 #include <string>
+
+#include "moccd/io/config_reader.hpp"
+#include "moccd/io/tracker_config_io.hpp"
 
 namespace moccd {
 namespace daemon {
 namespace {
 
-// A failed check: the message is already in `error`.
-struct ConfigError {};
-
-class Reader {
- public:
-  explicit Reader(Message& error) : error_(error) {}
-
-  [[noreturn]] void fail(const std::string& key, const char* what) {
-    error_.set("config: %s: %s", key.c_str(), what);
-    throw ConfigError{};
-  }
-
-  void known_keys(const YAML::Node& map, const std::string& where,
-                  std::initializer_list<const char*> keys) {
-    if (!map.IsMap()) fail(where.empty() ? "(top level)" : where, "must be a mapping");
-    for (const auto& entry : map) {
-      const std::string name = entry.first.as<std::string>();
-      bool known = false;
-      for (const char* k : keys) known = known || name == k;
-      if (!known) fail(join(where, name), "unknown key");
-    }
-  }
-
-  static std::string join(const std::string& where, const std::string& key) {
-    return where.empty() ? key : where + "." + key;
-  }
-
-  double real(const YAML::Node& node, const std::string& key, double min, double max) {
-    double v = 0;
-    try {
-      v = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(key, "must be a number");
-    }
-    if (!std::isfinite(v) || v < min || v > max) {
-      char what[96];
-      std::snprintf(what, sizeof what, "must be in [%g, %g]", min, max);
-      fail(key, what);
-    }
-    return v;
-  }
-
-  int integer(const YAML::Node& node, const std::string& key, long min, long max) {
-    long v = 0;
-    try {
-      v = node.as<long>();
-    } catch (const YAML::Exception&) {
-      fail(key, "must be an integer");
-    }
-    if (v < min || v > max) {
-      char what[96];
-      std::snprintf(what, sizeof what, "must be in [%ld, %ld]", min, max);
-      fail(key, what);
-    }
-    return static_cast<int>(v);
-  }
-
-  bool boolean(const YAML::Node& node, const std::string& key) {
-    try {
-      return node.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(key, "must be true or false");
-    }
-  }
-
-  std::string text(const YAML::Node& node, const std::string& key) {
-    if (!node.IsScalar()) fail(key, "must be a string");
-    return node.as<std::string>();
-  }
-
-  void path(const YAML::Node& node, const std::string& key, char* out, std::size_t size) {
-    const std::string s = text(node, key);
-    if (s.empty()) fail(key, "must not be empty");
-    if (s.size() >= size) fail(key, "is too long");
-    std::memcpy(out, s.c_str(), s.size() + 1);
-  }
-
-  void phi(const YAML::Node& node, const std::string& key, Phi& out, double min, double max) {
-    if (!node.IsSequence() || node.size() != static_cast<std::size_t>(kPhiDim))
-      fail(key, "must be a list of 9 numbers [p1x, p1y, p1z, alpha1, beta1, alpha2, beta2, r1, r4]");
-    for (int i = 0; i < kPhiDim; ++i)
-      out[i] = real(node[static_cast<std::size_t>(i)], key + "[" + std::to_string(i) + "]", min, max);
-  }
-
- private:
-  Message& error_;
-};
-
-struct RealParam {
-  const char* name;
-  Real MoccdParams::*member;
-  double min, max;
-};
-struct IntParam {
-  const char* name;
-  int MoccdParams::*member;
-  long min, max;
-};
-
-// The MOCCD's tuning parameters, under the names of moccd_params.hpp.
-const RealParam kMoccdReals[] = {
-    {"pixel_step", &MoccdParams::pixel_step, 0.25, 4},
-    {"min_sigma_px", &MoccdParams::min_sigma_px, 0.01, 100},
-    {"max_sigma_px", &MoccdParams::max_sigma_px, 0.1, 1000},
-    {"gamma1", &MoccdParams::gamma1, 0, 1},
-    {"gamma2", &MoccdParams::gamma2, 0.1, 100},
-    {"gamma3", &MoccdParams::gamma3, 0.1, 100},
-    {"gamma4", &MoccdParams::gamma4, 0, 100},
-    {"smoothing_samples", &MoccdParams::smoothing_samples, 0.01, 100},
-    {"variance_floor", &MoccdParams::variance_floor, 1e-12, 1},
-    {"contraction", &MoccdParams::contraction, 0, 1},
-    {"step_tolerance", &MoccdParams::step_tolerance, 1e-6, 10},
-    {"max_step_mahalanobis", &MoccdParams::max_step_mahalanobis, 1e-3, 100},
-    {"saturation_level", &MoccdParams::saturation_level, 0, 1},
-    {"max_saturated_share", &MoccdParams::max_saturated_share, 0, 1},
-    {"min_information", &MoccdParams::min_information, 0, 1e9},
-    {"min_separation", &MoccdParams::min_separation, 0, 1e3},
-    {"confirm_tolerance_px", &MoccdParams::confirm_tolerance_px, 0.01, 100},
-    {"confirm_min_gain", &MoccdParams::confirm_min_gain, 0, 100},
-    {"inner_reach_of_width", &MoccdParams::inner_reach_of_width, 0, 10},
-    {"min_inner_reach_px", &MoccdParams::min_inner_reach_px, 0, 100},
-    {"robust_tukey_c", &MoccdParams::robust_tukey_c, 0, 100},
-    {"robust_min_scale_px", &MoccdParams::robust_min_scale_px, 0.01, 100},
-    {"min_radius", &MoccdParams::min_radius, 0.001, 0.5},
-    {"max_radius", &MoccdParams::max_radius, 0.001, 0.5},
-    {"max_wrist_bend", &MoccdParams::max_wrist_bend, 0, 3.14159},
-};
-const IntParam kMoccdInts[] = {
-    {"samples_per_camera", &MoccdParams::samples_per_camera, 4, capacity::kMaxSamplePoints},
-    {"max_half_window", &MoccdParams::max_half_window, 1, (capacity::kMaxPixelsPerNormal - 1) / 2},
-    {"min_half_window", &MoccdParams::min_half_window, 1, (capacity::kMaxPixelsPerNormal - 1) / 2},
-    {"min_iterations", &MoccdParams::min_iterations, 1, 1000},
-    {"max_iterations", &MoccdParams::max_iterations, 1, 1000},
-    {"min_valid_samples_per_camera", &MoccdParams::min_valid_samples_per_camera, 1, capacity::kMaxSamplePoints},
-    {"min_valid_samples_total", &MoccdParams::min_valid_samples_total, 1,
-     capacity::kMaxSamplePoints * capacity::kMaxCameras},
-    {"confirm_search_px", &MoccdParams::confirm_search_px, 1, 100},
-};
-
-void read_moccd(Reader& r, const YAML::Node& node, MoccdParams& params) {
-  if (!node.IsMap()) r.fail("tracker.moccd", "must be a mapping");
-  for (const auto& entry : node) {
-    const std::string name = entry.first.as<std::string>();
-    const std::string key = "tracker.moccd." + name;
-    bool known = false;
-    for (const RealParam& p : kMoccdReals) {
-      if (name == p.name) {
-        params.*p.member = r.real(entry.second, key, p.min, p.max);
-        known = true;
-      }
-    }
-    for (const IntParam& p : kMoccdInts) {
-      if (name == p.name) {
-        params.*p.member = r.integer(entry.second, key, p.min, p.max);
-        known = true;
-      }
-    }
-    if (!known) r.fail(key, "unknown key");
-  }
-}
-
 // A backend's pairing tolerance, set where the cameras share a trigger (their timestamps then lie
 // far closer than half a frame interval, the default); the camera screen's default follows it.
-std::uint64_t read_pairing_tolerance_ns(Reader& r, const YAML::Node& backend, const std::string& name) {
+std::uint64_t read_pairing_tolerance_ns(ConfigReader& r, const YAML::Node& backend, const std::string& name) {
   const double ms = r.real(backend["pairing_tolerance_ms"], name + ".pairing_tolerance_ms", 0.01, 10000);
   return static_cast<std::uint64_t>(ms * 1e6);
 }
 
-void read_faults(Reader& r, const YAML::Node& list, hal::FaultPlan& plan) {
+void read_faults(ConfigReader& r, const YAML::Node& list, hal::FaultPlan& plan) {
   struct Kind {
     const char* name;
     hal::FaultKind kind;
@@ -222,49 +63,7 @@ void read_faults(Reader& r, const YAML::Node& list, hal::FaultPlan& plan) {
   }
 }
 
-void read_tracker(Reader& r, const YAML::Node& node, DaemonConfig& c) {
-  r.known_keys(node, "tracker",
-               {"filters", "parallel_instances", "camera_mask", "tracking_confirmation",
-                "degraded_confirmation", "max_weak_seconds", "coast_frames", "reinitialisation", "nominal_fps",
-                "prior_sigma", "initial_sigma", "moccd"});
-  TrackerConfig& t = c.tracker;
-  if (const YAML::Node f = node["filters"]) {
-    if (!f.IsSequence() || f.size() < 1 || f.size() > static_cast<std::size_t>(capacity::kMaxFilters))
-      r.fail("tracker.filters", "must be a list of 1 to 3 of cp, cv, ca");
-    t.model_count = static_cast<int>(f.size());
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      const std::string m = r.text(f[i], "tracker.filters");
-      if (m == "cp") t.models[i] = MotionModel::kConstantPosition;
-      else if (m == "cv") t.models[i] = MotionModel::kConstantVelocity;
-      else if (m == "ca") t.models[i] = MotionModel::kConstantAcceleration;
-      else r.fail("tracker.filters", "each entry must be cp, cv or ca");
-      for (std::size_t j = 0; j < i; ++j)
-        if (t.models[j] == t.models[i]) r.fail("tracker.filters", "a model appears twice");
-    }
-  }
-  if (node["parallel_instances"]) c.parallel_instances = r.boolean(node["parallel_instances"], "tracker.parallel_instances");
-  if (node["camera_mask"])
-    t.camera_mask = static_cast<std::uint8_t>(r.integer(node["camera_mask"], "tracker.camera_mask", 1, (1 << capacity::kMaxCameras) - 1));
-  if (node["tracking_confirmation"])
-    t.tracking_confirmation = r.real(node["tracking_confirmation"], "tracker.tracking_confirmation", 0, 1);
-  if (node["degraded_confirmation"])
-    t.degraded_confirmation = r.real(node["degraded_confirmation"], "tracker.degraded_confirmation", 0, 1);
-  if (node["max_weak_seconds"])
-    t.max_weak_seconds = r.real(node["max_weak_seconds"], "tracker.max_weak_seconds", 0, 60);
-  if (node["coast_frames"]) t.coast_frames = r.integer(node["coast_frames"], "tracker.coast_frames", 0, 1000);
-  if (const YAML::Node n = node["reinitialisation"]) {
-    const std::string v = r.text(n, "tracker.reinitialisation");
-    if (v == "last_good") t.reinitialisation = Reinitialisation::kLastGood;
-    else if (v == "coarse_pose") t.reinitialisation = Reinitialisation::kCoarsePose;
-    else r.fail("tracker.reinitialisation", "must be last_good or coarse_pose");
-  }
-  if (node["nominal_fps"]) t.nominal_frame_interval = 1.0 / r.real(node["nominal_fps"], "tracker.nominal_fps", 1, 1000);
-  if (node["prior_sigma"]) r.phi(node["prior_sigma"], "tracker.prior_sigma", t.prior_sigma, 1e-6, 10);
-  if (node["initial_sigma"]) r.phi(node["initial_sigma"], "tracker.initial_sigma", t.initial_sigma, 1e-6, 10);
-  if (node["moccd"]) read_moccd(r, node["moccd"], t.moccd);
-}
-
-void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
+void read_config(ConfigReader& r, const YAML::Node& root, DaemonConfig& c) {
   r.known_keys(root, "",
                {"version", "hal", "file", "v4l2", "libcamera", "rig", "rig_format", "opencv_board_view",
                 "person", "initial_pose",
@@ -373,7 +172,7 @@ void read_config(Reader& r, const YAML::Node& root, DaemonConfig& c) {
       r.fail("initial_pose", "the radii r1, r4 (last two entries) must be positive");
     c.have_initial_pose = true;
   }
-  if (root["tracker"]) read_tracker(r, root["tracker"], c);
+  if (root["tracker"]) read_tracker_section(r, root["tracker"], c.tracker, c.parallel_instances);
   if (const YAML::Node o = root["output"]) {
     r.known_keys(o, "output", {"destination", "key_file", "session_file"});
     if (o["destination"]) {
@@ -425,7 +224,7 @@ Status load_daemon_config(const char* path, DaemonConfig& config, Message& error
     error.set("config %s: larger than %zu bytes", path, kMaxConfigFileBytes);
     return Status::kFormatError;
   }
-  Reader reader(error);
+  ConfigReader reader(error);
   try {
     read_config(reader, YAML::Load(text), config);
   } catch (const ConfigError&) {
@@ -473,22 +272,7 @@ Status validate_daemon_config(const DaemonConfig& c, bool replay, Message& error
     error.set("config: output.key_file: the stream needs a key file (or --key FILE)");
     return Status::kInvalidArgument;
   }
-  if (c.tracker.degraded_confirmation > c.tracker.tracking_confirmation) {
-    error.set("config: tracker.degraded_confirmation: must not exceed tracker.tracking_confirmation");
-    return Status::kInvalidArgument;
-  }
-  if (c.tracker.moccd.min_iterations > c.tracker.moccd.max_iterations) {
-    error.set("config: tracker.moccd.min_iterations: must not exceed max_iterations");
-    return Status::kInvalidArgument;
-  }
-  if (c.tracker.moccd.min_half_window > c.tracker.moccd.max_half_window) {
-    error.set("config: tracker.moccd.min_half_window: must not exceed max_half_window");
-    return Status::kInvalidArgument;
-  }
-  if (c.tracker.moccd.min_radius >= c.tracker.moccd.max_radius) {
-    error.set("config: tracker.moccd.min_radius: must be below max_radius");
-    return Status::kInvalidArgument;
-  }
+  if (const Status s = check_tracker_config(c.tracker, error); !ok(s)) return s;
   if (replay) return Status::kOk;
   switch (c.hal) {
     case HalKind::kFile:

@@ -87,7 +87,50 @@ python3 -c "import json,sys; r=json.load(open(sys.argv[1])); sys.exit(r['sequenc
   "$work/s.json" || fail "the screen leaves out camera 1 of frames 2 and 4"
 grep -q "camera screen left out 2 images: 2 stamped apart" "$work/s.txt" || fail "no screen line in the table"
 
-# 4. Errors: non-zero exit, and the reason names what is wrong.
+# 4. Tracker settings: --set reaches the tracker (the trace's iterations column, which the run of
+# part 1 shows above the limit set here), --config reads the daemon's own file, --filters and
+# --cameras win over its tracker.filters and tracker.camera_mask, and the JSON records the values.
+python3 -c "import csv,sys; sys.exit(max(int(r['iterations']) for r in csv.DictReader(open(sys.argv[1]))) <= 2)" \
+  "$work/t.csv" || fail "the default run must take more than 2 iterations somewhere (else part 4 proves nothing)"
+"$eval_exe" "$work/seq" --filters cv,ca --threads 1 --set tracker.moccd.max_iterations=2 \
+  --set tracker.moccd.min_iterations=1 --json "$work/k.json" --trace "$work/k.csv" > "$work/k.txt" 2>&1 ||
+  { fail "--set run"; cat "$work/k.txt"; }
+python3 - "$work/k.json" "$work/k.csv" <<'PY' || fail "--set max_iterations=2 in the trace and the JSON"
+import csv, json, sys
+r = json.load(open(sys.argv[1]))
+iterations = [int(row["iterations"]) for row in csv.DictReader(open(sys.argv[2]))]
+assert len(iterations) == 6 and max(iterations) == 2, iterations
+assert r["tracker_settings"] == {"tracker.filters": "[cv, ca]", "tracker.moccd.min_iterations": 1,
+                                 "tracker.moccd.max_iterations": 2}, r["tracker_settings"]
+assert r["filters"] == ["cv", "ca"] and r["method"] == "moccd", "existing keys kept"
+c = r["tracker_config"]  # every setting the tracker ran with
+assert c["tracker.moccd.max_iterations"] == 2 and c["tracker.moccd.samples_per_camera"] >= 4, c
+assert len(c) == 43 and all(k in c for k in r["tracker_settings"]), sorted(c)
+PY
+grep -q "^tracker settings: tracker.filters=\[cv, ca\] tracker.moccd.min_iterations=1 tracker.moccd.max_iterations=2" \
+  "$work/k.txt" || fail "the table's first line names the settings"
+example="$here/../../config/moccd-trackd.example.yaml"
+"$eval_exe" "$work/seq" --threads 1 --config "$example" --set tracker.moccd.samples_per_camera=24 \
+  --json "$work/x.json" > /dev/null 2>&1 || fail "--config with the daemon's example file"
+python3 - "$work/x.json" <<'PY' || fail "--config example: the JSON"
+import json, sys
+r = json.load(open(sys.argv[1]))
+s = r["tracker_settings"]
+assert s["tracker.moccd.samples_per_camera"] == 24 and s["tracker.moccd.max_iterations"] == 20, s
+assert s["tracker.camera_mask"] == 7 and s["tracker.filters"] == "[ca, cv, cp]", s
+assert r["filters"] == ["ca", "cv", "cp"] and r["cameras"] == [0, 1, 2], (r["filters"], r["cameras"])
+PY
+printf 'tracker:\n  filters: [cv]\n  camera_mask: 3\n' > "$work/mask.yaml"
+"$eval_exe" "$work/seq" --threads 1 --config "$work/mask.yaml" --json "$work/m.json" > /dev/null 2>&1 ||
+  fail "--config camera_mask 3"
+python3 -c "import json,sys; r=json.load(open(sys.argv[1])); sys.exit((r['cameras'], r['filters']) != ([0, 1], ['cv']))" \
+  "$work/m.json" || fail "tracker.camera_mask 3 and tracker.filters [cv] of the file are used"
+"$eval_exe" "$work/seq" --threads 1 --config "$work/mask.yaml" --cameras 0,2 --filters ca \
+  --json "$work/w.json" > /dev/null 2>&1 || fail "--config with --cameras and --filters"
+python3 -c "import json,sys; r=json.load(open(sys.argv[1])); s=r['tracker_settings']; sys.exit((r['cameras'], r['filters'], s['tracker.camera_mask'], s['tracker.filters']) != ([0, 2], ['ca'], 5, '[ca]'))" \
+  "$work/w.json" || fail "--cameras and --filters win over the file"
+
+# 5. Errors: non-zero exit, and the reason names what is wrong.
 expect_error() {  # expected-text args...
   local expected="$1"; shift
   "$eval_exe" "$@" > "$work/e.out" 2> "$work/e.err"
@@ -106,9 +149,18 @@ expect_error "--cameras 0,7" --cameras 0,7 "$work/seq"
 expect_error "--threads" --threads 0 "$work/seq"
 expect_error "--method" --method kalman "$work/seq"
 expect_error "SEQUENCE_DIR" --json "$work/x.json"
+expect_error "tracker.moccd.gamma9: unknown key" --set tracker.moccd.gamma9=1 "$work/seq"
+expect_error "tracker.moccd.max_iterations: must be in [1, 1000]" --set tracker.moccd.max_iterations=0 "$work/seq"
+expect_error "not KEY=VALUE" --set max_iterations "$work/seq"
+expect_error "min_iterations: must not exceed max_iterations" --set tracker.moccd.max_iterations=2 "$work/seq"
+expect_error "$work/none.yaml" --config "$work/none.yaml" "$work/seq"
+printf 'tracker:\n  moccd:\n    max_iteration: 5\n' > "$work/typo.yaml"
+expect_error "config $work/typo.yaml: tracker.moccd.max_iteration: unknown key" --config "$work/typo.yaml" "$work/seq"
+expect_error "not for --method pf" --method pf --set tracker.coast_frames=1 "$work/seq"
 cp -r "$work/seq" "$work/broken" && rm "$work/broken/cam1/000002.pgm"
 expect_error "$work/broken/cam1/000002.pgm" --threads 1 "$work/broken"
 "$eval_exe" --help | grep -q -- "--filters" || fail "--help"
+"$eval_exe" --help | grep -q -- "--set KEY=VALUE" || fail "--help names --set"
 
 if [ "$failures" -ne 0 ]; then
   echo "$failures failure(s)"

@@ -58,7 +58,9 @@ int main(int argc, char** argv) {
   report.options = options;
   report.cameras = options.cameras;
   if (report.cameras.empty()) {
-    for (int c = 0; c < max_cameras; ++c) report.cameras.push_back(c);
+    for (int c = 0; c < max_cameras; ++c) {
+      if ((options.tracker.config().camera_mask >> c) & 1u) report.cameras.push_back(c);
+    }
   }
   const int cores = std::max(1u, std::thread::hardware_concurrency());
   report.threads = std::min<int>(options.threads > 0 ? options.threads : cores,

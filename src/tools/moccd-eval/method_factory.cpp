@@ -18,10 +18,8 @@ namespace eval {
 
 std::unique_ptr<TrackingMethod> make_method(const EvalOptions& options, std::string& error) {
   if (options.method == "moccd") {
-    TrackerConfig config;
-    config.model_count = static_cast<int>(options.filters.size());
-    for (int i = 0; i < config.model_count; ++i) config.models[i] = options.filters[i];
-    return std::make_unique<MoccdMethod>(config);
+    // --config, --set, --filters and --cameras, merged by parse_options.
+    return std::make_unique<MoccdMethod>(options.tracker.config());
   }
 #if MOCCD_HAVE_PF
   if (options.method == "pf") return make_particle_filter_method(ParticleFilterParams{});

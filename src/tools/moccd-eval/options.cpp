@@ -64,6 +64,31 @@ bool parse_cameras(const std::string& text, std::vector<int>& cameras, std::stri
   return true;
 }
 
+// --config, then --set, then --filters and --cameras: the tracker's configuration, and the bank
+// and cameras the report names taken from it where the command line did not give them.
+bool apply_tracker_settings(EvalOptions& o, bool filters_given, std::string& error) {
+  if ((!o.config_file.empty() || !o.assignments.empty()) && o.method != "moccd") {
+    error = "--config and --set set the moccd tracker: not for --method " + o.method;
+    return false;
+  }
+  if (!o.config_file.empty() && !o.tracker.load_file(o.config_file, error)) return false;
+  for (const std::string& assignment : o.assignments) {
+    if (!o.tracker.assign(assignment, error)) return false;
+  }
+  TrackerConfig& t = o.tracker.config();
+  if (filters_given) {
+    t.model_count = static_cast<int>(o.filters.size());
+    for (int i = 0; i < t.model_count; ++i) t.models[i] = o.filters[static_cast<std::size_t>(i)];
+  } else {
+    o.filters.assign(t.models, t.models + t.model_count);
+  }
+  if (!o.cameras.empty()) {
+    t.camera_mask = 0;
+    for (const int c : o.cameras) t.camera_mask = static_cast<std::uint8_t>(t.camera_mask | (1u << c));
+  }
+  return o.tracker.check(error);
+}
+
 }  // namespace
 
 const char* usage_text() {
@@ -78,6 +103,16 @@ const char* usage_text() {
          "  --filters LIST         Kalman filter bank, comma-separated subset of cp,cv,ca in the\n"
          "                         order of the bank (default ca,cv,cp); used by moccd and ac\n"
          "  --cameras LIST         comma-separated camera indices to use, e.g. 0,1 (default all)\n"
+         "  --config FILE          moccd's tracker settings from the tracker: section of FILE;\n"
+         "                         its other sections are not read, so the daemon's configuration\n"
+         "                         file works as it is (tracker.parallel_instances is checked but\n"
+         "                         not used: sequences run on threads instead)\n"
+         "  --set KEY=VALUE        one tracker setting by its dotted key, applied after --config,\n"
+         "                         e.g. --set tracker.moccd.max_iterations=10; repeatable. The\n"
+         "                         keys, ranges and checks are the daemon's (see\n"
+         "                         config/moccd-trackd.example.yaml). --filters and --cameras,\n"
+         "                         when given, win over tracker.filters and tracker.camera_mask\n"
+         "                         of --config and --set. moccd only\n"
          "  --json FILE            write the report as JSON\n"
          "  --plot FILE            write the histogram (SVG; PNG when FILE ends in .png)\n"
          "  --overlay DIR          write PNG images of each camera with the fitted contour and the\n"
@@ -94,6 +129,7 @@ const char* usage_text() {
 }
 
 bool parse_options(int argc, const char* const argv[], EvalOptions& o, std::string& error) {
+  bool filters_given = false;
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -119,7 +155,8 @@ bool parse_options(int argc, const char* const argv[], EvalOptions& o, std::stri
     }
     static const char* const kWithValue[] = {"--method", "--filters", "--cameras", "--json",
                                              "--plot", "--overlay", "--overlay-every",
-                                             "--threads", "--trace"};
+                                             "--threads", "--trace", "--config",
+                                             "--set"};
     bool known = false;
     for (const char* k : kWithValue) known = known || name == k;
     if (!known) {
@@ -146,6 +183,15 @@ bool parse_options(int argc, const char* const argv[], EvalOptions& o, std::stri
       o.method = value;
     } else if (name == "--filters") {
       if (!parse_filters(value, o.filters, error)) return false;
+      filters_given = true;
+    } else if (name == "--config") {
+      if (!o.config_file.empty()) {
+        error = "--config given twice";
+        return false;
+      }
+      o.config_file = value;
+    } else if (name == "--set") {
+      o.assignments.push_back(value);
     } else if (name == "--cameras") {
       if (!parse_cameras(value, o.cameras, error)) return false;
     } else if (name == "--json") {
@@ -174,7 +220,7 @@ bool parse_options(int argc, const char* const argv[], EvalOptions& o, std::stri
     error = "no SEQUENCE_DIR given (see --help)";
     return false;
   }
-  return true;
+  return apply_tracker_settings(o, filters_given, error);
 }
 
 std::string filters_text(const std::vector<MotionModel>& filters) {

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "moccd/eval/tracker_settings.hpp"
 #include "moccd/kinematic_filter.hpp"
 
 namespace moccd {
@@ -15,7 +16,13 @@ struct EvalOptions {
   std::vector<MotionModel> filters = {MotionModel::kConstantAcceleration,
                                       MotionModel::kConstantVelocity,
                                       MotionModel::kConstantPosition};
-  std::vector<int> cameras;  // empty: every camera of each sequence's rig
+  std::vector<int> cameras;  // empty: every camera of each sequence's rig in tracker.camera_mask
+  // --config FILE's tracker: section, then every --set KEY=VALUE, then --filters and --cameras
+  // (which win over tracker.filters and tracker.camera_mask): the moccd tracker's configuration.
+  // filters and the camera mask agree with the bank and the cameras above once parsed.
+  std::string config_file;
+  std::vector<std::string> assignments;  // the --set values, in the order given
+  TrackerSettings tracker;
   std::string json_file, plot_file, overlay_dir, trace_file;
   int overlay_every = 10;  // with --overlay: every Nth frame (1: all)
   int threads = 0;         // 0: all cores

@@ -38,6 +38,19 @@ std::string read_cpu_model() {
   return "unknown";
 }
 
+void write_settings(JsonWriter& j, const char* name, const std::vector<TrackerSetting>& settings) {
+  j.key(name).begin_object();
+  for (const TrackerSetting& setting : settings) {
+    j.key(setting.key);
+    if (setting.numeric) {
+      j.value(setting.number);
+    } else {
+      j.value(setting.yaml);
+    }
+  }
+  j.end_object();
+}
+
 bool ends_with(const std::string& text, const std::string& tail) {
   return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -66,6 +79,9 @@ std::string table_text(const EvalReport& r) {
   std::size_t width = 8;
   for (const SequenceRun& run : r.runs) width = std::max(width, run.score.name.size());
   const int w = static_cast<int>(width);
+  if (r.options.method == "moccd") {
+    t += "tracker settings: " + settings_text(r.options.tracker.changed()) + "\n\n";
+  }
   t += format("%-*s %6s %5s %8s %8s %8s  %-12s %-12s %-12s\n", w, "sequence", "frames", "lost",
               "p1 [cm]", "p2 [cm]", "p3 [cm]", "p1", "p2", "p3");
   for (const SequenceRun& run : r.runs) {
@@ -128,6 +144,13 @@ std::string json_text(const EvalReport& r) {
   for (const int c : r.cameras) j.value(c);
   j.end_array();
   j.key("threads").value(r.threads);
+  if (r.options.method == "moccd") {
+    // By their dotted keys, numbers as numbers, the rest as their YAML text: the settings that
+    // --config, --set, --filters or --cameras gave or changed, then every setting the tracker ran
+    // with (so that a reader knows the defaults of this build too).
+    write_settings(j, "tracker_settings", r.options.tracker.changed());
+    write_settings(j, "tracker_config", tracker_settings(r.options.tracker.config()));
+  }
   j.key("recognition_rate").value(r.summary.recognition_rate);
   j.key("pairs").value(r.summary.pairs);
   j.key("insufficient_pairs").value(r.summary.insufficient_pairs);

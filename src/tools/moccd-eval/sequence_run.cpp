@@ -31,7 +31,14 @@ bool prepare_sequence(const std::string& dir, const EvalOptions& options, Sequen
     job.truth.add(row.frame, row.points);
   }
   if (options.cameras.empty()) {
-    job.camera_mask = static_cast<std::uint8_t>((1u << job.rig.camera_count) - 1u);
+    // Every camera of the rig that tracker.camera_mask (of --config or --set; default all) keeps.
+    const unsigned mask = options.tracker.config().camera_mask;
+    job.camera_mask = static_cast<std::uint8_t>(((1u << job.rig.camera_count) - 1u) & mask);
+    if (job.camera_mask == 0) {
+      error = job.dir + ": tracker.camera_mask " + std::to_string(mask) + " keeps none of the " +
+              std::to_string(job.rig.camera_count) + " cameras of rig.yaml";
+      return false;
+    }
   } else {
     job.camera_mask = 0;
     for (const int c : options.cameras) {
