@@ -137,6 +137,13 @@ def main():
     else:
         text = (f"Reading: none of the settings tried keeps the default's accuracy ({rule}) at a lower "
                 f"median time than the default's {default['ms']:.2f} ms a frame.")
+        faster = [(rows[name]["rate"], rows[name]["within12"], key, value, name) for key, value, name in swept
+                  if rows[name]["ms"] < default["ms"]]
+        if faster:
+            rate, within12, key, value, name = max(faster)
+            text += (f" The most accurate of the faster ones is {key} = {value}: {100 * rate:.1f} % recognition "
+                     f"and {100 * within12:.1f} % within 12 cm at {rows[name]['ms']:.2f} ms a frame "
+                     f"({100 * (1 - rows[name]['ms'] / default['ms']):.0f} % less time).")
     per = []
     for key, label in PARAMETERS:
         values = sorted((value, rows[name]["ms"]) for k, value, name in swept
