@@ -161,6 +161,8 @@ def main():
     if shortfalls:
         for s in shortfalls:
             w("- " + s)
+        w("")
+        w("Why, measured on traces of the same runs (hand-written, at a stated commit): [results-why.md](results-why.md).")
     else:
         w("Nowhere: every variant is at or above the paper's figure and the paper's ordering holds.")
     w("")

@@ -9,7 +9,8 @@ here="$(cd "$(dirname "$0")" && pwd)"
 
 # 1. A full run; a trailing '/' on the path is allowed.
 "$eval_exe" "$work/seq/" --filters cv,ca --threads 1 --json "$work/r.json" --plot "$work/r.svg" \
-  --overlay "$work/ov" --overlay-every 2 --trace "$work/t.csv" > "$work/out.txt" 2> "$work/err.txt"
+  --overlay "$work/ov" --overlay-every 2 --trace "$work/t.csv" --bank-trace "$work/b.csv" \
+  > "$work/out.txt" 2> "$work/err.txt"
 rc=$?
 [ "$rc" -eq 0 ] || { fail "run exited with $rc"; cat "$work/out.txt" "$work/err.txt"; }
 grep -q "recognition rate" "$work/out.txt" || fail "no recognition rate in the table"
@@ -57,6 +58,27 @@ for r in rows:  # the estimate: the forearm between p1 and p2 has the sequence's
     p2 = [float(r[k]) for k in ("p2_x", "p2_y", "p2_z")]
     assert abs(math.dist(p1, p2) - 0.27) < 1e-3, "forearm length of the estimate"
     assert 0 < float(r["r1"]) < 0.2 and 0 < float(r["r4"]) < 0.2, "radii of the estimate"
+PY
+python3 - "$work/t.csv" "$work/b.csv" <<'PY' || fail "bank trace CSV"
+import csv, sys
+frames = list(csv.DictReader(open(sys.argv[1])))
+bank = list(csv.DictReader(open(sys.argv[2])))
+assert len(bank) == 2 * len(frames), "one bank row per frame and filter"
+assert [r["model"] for r in bank[:2]] == ["cv", "ca"], "the bank in the order given"
+for f in frames:
+    rows = [b for b in bank if b["frame"] == f["frame"]]
+    won = [b for b in rows if b["won"] == "1"]
+    assert len(won) == (1 if f["winner_model"] else 0), "the trace's winner is the one that won"
+    for b in won:
+        assert b["model"] == f["winner_model"], "the winner's model"
+        assert abs(float(b["confirmation"]) - float(f["confirmation"])) < 1e-3, "its confirmation"
+        if f["error_p1_m"]:  # the reported estimate is the winner's fit, valid or not
+            for p in ("p1", "p2", "p3"):
+                assert abs(float(b["fit_error_%s_m" % p]) - float(f["error_%s_m" % p])) < 2e-4, "fit error"
+    if f["frame"] == "0":  # the first frame starts every instance at the coarse pose
+        assert len({b["start_error_p1_m"] for b in rows}) == 1, "one start at frame 0"
+    if not f["error_p1_m"]:
+        assert all(b["start_error_p1_m"] == "" for b in rows), "no truth: no error"
 PY
 grep -q "<svg" "$work/r.svg" || fail "no SVG histogram"
 [ -f "$work/ov/tiny_lateral/cam0_000000.png" ] || fail "no overlay of frame 0"
@@ -144,6 +166,7 @@ mkdir -p "$work/empty"
 expect_error "$work/empty" "$work/empty"
 expect_error "--bogus" --bogus "$work/seq"
 expect_error "'cx'" --filters cv,cx "$work/seq"
+expect_error "--bank-trace needs --method moccd" --method ac --bank-trace "$work/x.csv" "$work/seq"
 expect_error "twice" --filters cv,cv "$work/seq"
 expect_error "--cameras 0,7" --cameras 0,7 "$work/seq"
 expect_error "--threads" --threads 0 "$work/seq"

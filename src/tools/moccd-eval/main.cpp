@@ -134,6 +134,14 @@ int main(int argc, char** argv) {
       status = kExitRunFailed;
     }
   }
+  if (!options.bank_trace_file.empty()) {
+    if (write_text_file(options.bank_trace_file, bank_trace_csv(report.runs), error)) {
+      std::printf("bank trace: %s\n", options.bank_trace_file.c_str());
+    } else {
+      std::fprintf(stderr, "moccd-eval: %s\n", error.c_str());
+      status = kExitRunFailed;
+    }
+  }
   if (!options.overlay_dir.empty()) {
     int images = 0;
     for (const SequenceRun& run : report.runs) images += run.overlays_written;

@@ -121,6 +121,11 @@ const char* usage_text() {
          "  --trace FILE           write one CSV row per sequence and frame: state, winning\n"
          "                         model, quality figures, the error of p1, p2, p3 (m) and\n"
          "                         the estimate (p1, p2, p3 in m, angles in rad, radii in m)\n"
+         "  --bank-trace FILE      with --method moccd: one CSV row per sequence, frame and filter\n"
+         "                         of the bank: where the instance started (its filter's\n"
+         "                         prediction) and where its fit ended, each as the error of\n"
+         "                         p1, p2, p3 (m), with the fit's quality figures and whether it\n"
+         "                         won: which filter's start or fit went wrong\n"
          "  --threads N            sequences run in parallel on N threads (default: all cores;\n"
          "                         1 for timing)\n"
          "  --help                 this text\n"
@@ -155,8 +160,8 @@ bool parse_options(int argc, const char* const argv[], EvalOptions& o, std::stri
     }
     static const char* const kWithValue[] = {"--method", "--filters", "--cameras", "--json",
                                              "--plot", "--overlay", "--overlay-every",
-                                             "--threads", "--trace", "--config",
-                                             "--set"};
+                                             "--threads", "--trace", "--bank-trace",
+                                             "--config", "--set"};
     bool known = false;
     for (const char* k : kWithValue) known = known || name == k;
     if (!known) {
@@ -200,6 +205,8 @@ bool parse_options(int argc, const char* const argv[], EvalOptions& o, std::stri
       o.plot_file = value;
     } else if (name == "--trace") {
       o.trace_file = value;
+    } else if (name == "--bank-trace") {
+      o.bank_trace_file = value;
     } else if (name == "--overlay") {
       o.overlay_dir = value;
     } else if (name == "--overlay-every") {
@@ -218,6 +225,10 @@ bool parse_options(int argc, const char* const argv[], EvalOptions& o, std::stri
   }
   if (o.sequence_dirs.empty()) {
     error = "no SEQUENCE_DIR given (see --help)";
+    return false;
+  }
+  if (!o.bank_trace_file.empty() && o.method != "moccd") {
+    error = "--bank-trace needs --method moccd (the other methods have no bank of MOCCDs)";
     return false;
   }
   return apply_tracker_settings(o, filters_given, error);

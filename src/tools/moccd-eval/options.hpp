@@ -24,6 +24,7 @@ struct EvalOptions {
   std::vector<std::string> assignments;  // the --set values, in the order given
   TrackerSettings tracker;
   std::string json_file, plot_file, overlay_dir, trace_file;
+  std::string bank_trace_file;  // --bank-trace: every instance of the MOCCD bank, every frame
   int overlay_every = 10;  // with --overlay: every Nth frame (1: all)
   int threads = 0;         // 0: all cores
   bool help = false;

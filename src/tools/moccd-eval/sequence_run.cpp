@@ -2,13 +2,18 @@
 
 #include <sys/stat.h>
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "file/file_capture.hpp"
 #include "moccd/hal/camera_screen.hpp"
+#include "moccd/angles.hpp"
 #include "moccd/eval/tool_input.hpp"
+#include "moccd/moccd_method.hpp"
 #include "method_factory.hpp"
 #include "overlay.hpp"
 
@@ -85,6 +90,68 @@ std::string trace_csv(const std::vector<SequenceRun>& runs) {
   }
   return text;
 }
+
+std::string bank_trace_csv(const std::vector<SequenceRun>& runs) {
+  std::string text =
+      "sequence,frame,instance,model,won,usable,start_error_p1_m,start_error_p2_m,"
+      "start_error_p3_m,fit_error_p1_m,fit_error_p2_m,fit_error_p3_m,confirmation,separation,"
+      "distance,iterations\n";
+  char line[512];
+  for (const SequenceRun& run : runs) {
+    for (const BankTrace& b : run.bank) {
+      char errors[160] = ",,,,,";
+      if (b.has_truth) {
+        std::snprintf(errors, sizeof errors, "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f", b.start_error_m[0],
+                      b.start_error_m[1], b.start_error_m[2], b.fit_error_m[0], b.fit_error_m[1],
+                      b.fit_error_m[2]);
+      }
+      std::snprintf(line, sizeof line, "%s,%d,%d,%s,%d,%d,%s,%.3f,%.3f,%.3f,%d\n",
+                    run.score.name.c_str(), b.frame, b.instance, motion_model_name(b.model),
+                    b.won ? 1 : 0, b.usable ? 1 : 0, errors, b.confirmation, b.separation,
+                    b.distance, b.iterations);
+      text += line;
+    }
+  }
+  return text;
+}
+
+namespace {
+
+// Appends one BankTrace per instance of the tracker's bank for the frame just stepped.
+void add_bank_rows(const Tracker& tracker, int frame, int winner, const LimbPoints* truth,
+                   std::vector<BankTrace>& rows) {
+  const TrackerConfig& config = tracker.config();
+  const PhiCov prior = config.prior_sigma.cwiseProduct(config.prior_sigma).asDiagonal();
+  const Eigen::LDLT<PhiCov> factor(prior);
+  for (int i = 0; i < tracker.instance_count(); ++i) {
+    const MoccdResult& r = tracker.instance(i).result();
+    BankTrace b;
+    b.frame = frame;
+    b.instance = i;
+    b.model = config.models[i];
+    b.won = i == winner;
+    b.usable = r.usable();
+    b.confirmation = r.confirmation;
+    b.separation = r.separation;
+    b.iterations = r.iterations;
+    const Phi delta = phi_difference(r.mean, tracker.start_of(i));
+    b.distance = std::sqrt(std::max<Real>(0, delta.dot(factor.solve(delta))));
+    b.has_truth = truth != nullptr;
+    if (truth != nullptr) {
+      const LimbPoints start = limb_points(tracker.start_of(i), tracker.person());
+      const LimbPoints fit = limb_points(r.mean, tracker.person());
+      b.start_error_m[0] = (start.p1 - truth->p1).norm();
+      b.start_error_m[1] = (start.p2 - truth->p2).norm();
+      b.start_error_m[2] = (start.p3 - truth->p3).norm();
+      b.fit_error_m[0] = (fit.p1 - truth->p1).norm();
+      b.fit_error_m[1] = (fit.p2 - truth->p2).norm();
+      b.fit_error_m[2] = (fit.p3 - truth->p3).norm();
+    }
+    rows.push_back(b);
+  }
+}
+
+}  // namespace
 
 SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
                          std::atomic<long>& frames_done) {
@@ -169,6 +236,11 @@ SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
         row.error_m[2] = (out.points.p3 - truth->p3).norm();
       }
       run.trace.push_back(row);
+    }
+    if (!options.bank_trace_file.empty()) {
+      // parse_options allows --bank-trace with --method moccd only.
+      const auto* moccd = dynamic_cast<const MoccdMethod*>(method.get());
+      if (moccd != nullptr) add_bank_rows(moccd->tracker(), frame, out.winner, truth, run.bank);
     }
     if (overlay != nullptr && frame % options.overlay_every == 0) {
       if (!overlay->write(frame, images, job.camera_mask, out, truth, error)) {

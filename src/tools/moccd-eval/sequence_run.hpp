@@ -32,6 +32,24 @@ struct FrameTrace {
   double error_m[kPointCount] = {0, 0, 0};
 };
 
+// One instance of the MOCCD bank in one frame of --bank-trace: its start (the filter's prediction,
+// or the pose at a (re)initialisation) and its fit, each as the error of p1, p2, p3 against the
+// truth, so that a wrong frame can be pinned on a bad prediction or on a bad fit.
+struct BankTrace {
+  int frame = 0;
+  int instance = 0;
+  MotionModel model = MotionModel::kConstantPosition;
+  bool won = false;
+  bool usable = false;
+  bool has_truth = false;
+  double start_error_m[kPointCount] = {0, 0, 0};
+  double fit_error_m[kPointCount] = {0, 0, 0};
+  double confirmation = 0;
+  double separation = 0;
+  double distance = 0;  // Mahalanobis distance of the fit from its start under the tracker's prior_sigma
+  int iterations = 0;
+};
+
 struct SequenceRun {
   SequenceScore score;
   std::vector<double> step_ms;  // time of method.step() per frame
@@ -44,6 +62,7 @@ struct SequenceRun {
   int unstructured_images = 0;
   int overlays_written = 0;
   std::vector<FrameTrace> trace;  // filled with --trace only
+  std::vector<BankTrace> bank;    // filled with --bank-trace only
   std::string error;  // non-empty: the sequence could not be run to its end
 };
 
@@ -53,6 +72,9 @@ bool prepare_sequence(const std::string& dir, const EvalOptions& options, Sequen
 
 // The --trace CSV of all runs, in sequence order.
 std::string trace_csv(const std::vector<SequenceRun>& runs);
+
+// The --bank-trace CSV of all runs, in sequence order.
+std::string bank_trace_csv(const std::vector<SequenceRun>& runs);
 
 // Every frame set passes the daemon's camera screen with its defaults (the skew tolerance half the
 // sequence's frame interval) before the method sees it, so the figures are the daemon's.
