@@ -16,6 +16,9 @@ Usage:
   scripts/results-why.py window TRACE.csv BANK.csv SEQUENCE FIRST LAST
       frame by frame: state, winner, rule, errors, and per filter its start and fit error (worst
       point, cm), confirmation and distance from its start
+  scripts/results-why.py onset TRACE.csv REPORT.json
+      per insufficient (sequence, point) pair: the first frame from which the point stays more
+      than 12 cm off for 5 frames, the state and confirmation there, and the sequence's states
   scripts/results-why.py first TRACE.csv [PF_TRACE.csv]
       per sequence: the error of the first fit against the coarse pose it started from
 """
@@ -198,6 +201,33 @@ def window(trace_path, bank_path, sequence, first, last):
                *[100 * float(row["error_%s_m" % p]) for p in POINTS], " | ".join(parts)))
 
 
+def onset(trace_path, report_path):
+    trace = read_trace(trace_path)
+    for sequence in json.load(open(report_path))["sequences"]:
+        name = sequence["name"]
+        bad = [p for p in POINTS if sequence["mean_error_m"][p] >= 0.12]
+        if not bad:
+            continue
+        rows = trace[name]
+        confirmation = [float(r["confirmation"]) for r in rows]
+        states = collections.Counter(r["state"] for r in rows)
+        print("%s: insufficient %s; states %s; confirmation at most %.2f, >= 0.4 in %d frames, "
+              ">= 0.6 in %d" % (name, " ".join(bad), dict(states), max(confirmation),
+                                sum(c >= 0.4 for c in confirmation),
+                                sum(c >= 0.6 for c in confirmation)))
+        for p in bad:
+            errors = [float(r["error_%s_m" % p]) if r["error_%s_m" % p] else 0.0 for r in rows]
+            start = next((i for i in range(len(errors))
+                          if all(e > 0.12 for e in errors[i:i + 5])), None)
+            if start is None:
+                print("  %s: never more than 12 cm off for 5 frames in a row" % p)
+                continue
+            r = rows[start]
+            print("  %s: from frame %s (state %s, confirmation %.2f, winner %s, errors %s cm)" %
+                  (p, r["frame"], r["state"], float(r["confirmation"]), r["winner_model"] or "-",
+                   " / ".join("%.1f" % (100 * float(r["error_%s_m" % q])) for q in POINTS)))
+
+
 def first(trace_path, pf_path=None):
     trace = read_trace(trace_path)
     pf = read_trace(pf_path) if pf_path else {}
@@ -213,7 +243,8 @@ def first(trace_path, pf_path=None):
 
 def main():
     commands = {"still": (still, 1), "flips": (flips, 2), "bank": (bank_figures, 2),
-                "person": (person, 2), "window": (window, 5), "first": (first, 1)}
+                "person": (person, 2), "window": (window, 5), "onset": (onset, 2),
+                "first": (first, 1)}
     if len(sys.argv) < 2 or sys.argv[1] not in commands:
         sys.stderr.write(__doc__)
         return 2
