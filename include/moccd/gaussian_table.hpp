@@ -4,6 +4,7 @@
 // far below the grey-value noise the statistics see.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "moccd/types.hpp"
@@ -17,13 +18,19 @@ class GaussianTable {
   static constexpr int kSize = static_cast<int>(2 * kRange) * kStepsPerUnit + 1;
 
   GaussianTable() {
+    // Point i of the grid; the last point is repeated one step beyond the range.
+    const auto cdf_at = [](int i) {
+      const Real u = -kRange + static_cast<Real>(std::min(i, kSize - 1)) / kStepsPerUnit;
+      return 0.5 * (1 + std::erf(u / std::sqrt(2.0)));
+    };
+    const auto density_at = [](int i) {
+      const Real u = -kRange + static_cast<Real>(std::min(i, kSize - 1)) / kStepsPerUnit;
+      return std::exp(-0.5 * u * u) / std::sqrt(2 * 3.14159265358979323846);
+    };
     for (int i = 0; i < kSize; ++i) {
-      const Real u = -kRange + static_cast<Real>(i) / kStepsPerUnit;
-      cdf_[i] = 0.5 * (1 + std::erf(u / std::sqrt(2.0)));
-      density_[i] = std::exp(-0.5 * u * u) / std::sqrt(2 * 3.14159265358979323846);
+      entries_[i] = Entry{cdf_at(i), cdf_at(i + 1) - cdf_at(i), density_at(i),
+                          density_at(i + 1) - density_at(i)};
     }
-    cdf_[kSize] = cdf_[kSize - 1];
-    density_[kSize] = density_[kSize - 1];
   }
 
   // Phi(u) and phi(u) of the standard normal.
@@ -41,8 +48,9 @@ class GaussianTable {
     const Real x = (u + kRange) * kStepsPerUnit;
     const int i = static_cast<int>(x);
     const Real f = x - i;
-    *cdf = cdf_[i] + f * (cdf_[i + 1] - cdf_[i]);
-    *density = density_[i] + f * (density_[i + 1] - density_[i]);
+    const Entry& e = entries_[i];
+    *cdf = e.cdf + f * e.cdf_step;
+    *density = e.density + f * e.density_step;
   }
 
   // exp(-u^2 / 2), from the density.
@@ -53,11 +61,14 @@ class GaussianTable {
   }
 
  private:
-  // One entry more than the points, a copy of the last: the largest double below kRange
-  // (8 - 2^-50) gives u + kRange = 16 - 2^-50, which rounds to 16, so lookup() reads i + 1 = kSize
-  // (with f = 0).
-  Real cdf_[kSize + 1];
-  Real density_[kSize + 1];
+  // Point i with the differences to point i + 1, computed once here (the same subtraction the
+  // interpolation would do at every lookup), side by side so that a lookup reads one cache line.
+  // The last point's differences are 0: the largest double below kRange (8 - 2^-50) gives
+  // u + kRange = 16 - 2^-50, which rounds to 16, so lookup() reads the last point (with f = 0).
+  struct alignas(4 * sizeof(Real)) Entry {
+    Real cdf, cdf_step, density, density_step;
+  };
+  Entry entries_[kSize];
 };
 
 // Built once, before main(), by the static initialisation of the library.

@@ -38,9 +38,9 @@ TEST(GaussianTable, SaturatesOutsideItsRange) {
 }
 
 // The largest double below kRange: u + kRange rounds up to 2 kRange, so the index is the table's
-// last point and the interpolation reads the entry after it (with weight 0). A table laid before
-// infinities shows a read past its end as a NaN (0 times infinity), and the sanitizer build reports
-// it as an overflow of the global table.
+// last point, whose differences to the next are 0; nothing past the table is read. A table laid
+// before infinities would show a read past its end as a NaN (0 times infinity), and the sanitizer
+// build reports it as an overflow of the global table.
 TEST(GaussianTable, TheLargestValueBelowTheRangeReadsNoEntryPastTheTable) {
   const double u = std::nextafter(GaussianTable::kRange, 0.0);
   CHECK(u < GaussianTable::kRange);
@@ -58,4 +58,33 @@ TEST(GaussianTable, TheLargestValueBelowTheRangeReadsNoEntryPastTheTable) {
     DOUBLES_EQUAL(1, cdf, 1e-15);
     DOUBLES_EQUAL(0, density, 1e-14);
   }
+}
+
+// The table stores each point's differences to the next; a lookup must give, bit for bit, the
+// straightforward interpolation between the two points (what the MOCCD's results were computed
+// with before), which this test rebuilds from std::erf and std::exp.
+TEST(GaussianTable, InterpolatesExactlyAsBetweenItsTwoPoints) {
+  const auto cdf_at = [](int i) {
+    const double u = -GaussianTable::kRange + static_cast<double>(i) / GaussianTable::kStepsPerUnit;
+    return 0.5 * (1 + std::erf(u / std::sqrt(2.0)));
+  };
+  const auto density_at = [](int i) {
+    const double u = -GaussianTable::kRange + static_cast<double>(i) / GaussianTable::kStepsPerUnit;
+    return std::exp(-0.5 * u * u) / std::sqrt(2 * M_PI);
+  };
+  int checked = 0;
+  for (double u = -7.99; u < 7.99; u += 0.000917) {
+    const double x = (u + GaussianTable::kRange) * GaussianTable::kStepsPerUnit;
+    const int i = static_cast<int>(x);
+    const double f = x - i;
+    const double cdf_expected = cdf_at(i) + f * (cdf_at(i + 1) - cdf_at(i));
+    const double density_expected = density_at(i) + f * (density_at(i + 1) - density_at(i));
+    double cdf, density;
+    gaussian_table().lookup(u, &cdf, &density);
+    DOUBLES_EQUAL(cdf_expected, cdf, 0);
+    DOUBLES_EQUAL(density_expected, density, 0);
+    ++checked;
+  }
+  CHECK_TRUE(checked > 17000);
+  std::feclearexcept(FE_UNDERFLOW);
 }
