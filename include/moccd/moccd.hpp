@@ -136,6 +136,7 @@ class alignas(64) Moccd {
   void clamp_to_model_range(Phi& phi) const;
 
   MoccdParams params_;
+  Real window_reach_ = 0;  // sqrt(2 gamma2): the distance weight's reach in units of sigma_hat
   PersonDimensions person_{};
   LimbContour limb_;
   MoccdResult result_;

@@ -96,9 +96,9 @@ inline bool inside_for_bilinear(const ImageView& image, Real x, Real y) {
 }
 
 // Hanek's confident-side weight: zero unless the fuzzy assignment exceeds gamma1.
-Real side_weight(Real assignment, Real gamma1) {
+inline Real side_weight(Real assignment, Real gamma1, Real one_minus_gamma1) {
   if (assignment <= gamma1) return 0;
-  const Real x = (assignment - gamma1) / (1 - gamma1);
+  const Real x = (assignment - gamma1) / one_minus_gamma1;
   const Real x2 = x * x;
   return x2 * x2 * x2;
 }
@@ -158,6 +158,7 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
   }
   params_ = params;
   person_ = person;
+  window_reach_ = std::sqrt(2 * params.gamma2);
   const Real scale = params.smoothing_samples;
   smoothing_reach_ = std::min(capacity::kMaxSamplePoints - 1,
                               scale > 0 ? static_cast<int>(std::ceil(3 * scale)) : 0);
@@ -235,9 +236,8 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
 // Window half-length (pixels) for an uncertainty sigma along the normal: where Hanek's distance
 // weight reaches zero, sqrt(2 gamma2) sigma_hat, within the configured range.
 int Moccd::half_window_of(Real sigma) const {
-  const Real reach = std::sqrt(2 * params_.gamma2);
   const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
-  return std::clamp(static_cast<int>(std::ceil(reach * sigma_hat / params_.pixel_step)),
+  return std::clamp(static_cast<int>(std::ceil(window_reach_ * sigma_hat / params_.pixel_step)),
                     params_.min_half_window, params_.max_half_window);
 }
 
@@ -263,8 +263,12 @@ void Moccd::compute_window_weights(Real sigma, WindowWeights& out) const {
   PixelReal* w_in = out.w_in + kMaxHalfWindow;
   // Pixel j's weights; outer and inner say whether it may count for that side at all, which is
   // known per half of the window, so the loops below test it once rather than for every pixel.
+  // The parameters in locals: the stores below could alias params_ for the compiler, which would
+  // then load them again for every pixel.
+  const Real step = params_.pixel_step;
+  const Real one_minus_gamma1 = 1 - gamma1;
   const auto weigh = [&](int j, bool outer, bool inner) {
-    const Real d = j * params_.pixel_step;
+    const Real d = j * step;
     Real a, a_density;
     table.lookup(d * inv_sigma, &a, &a_density);
     assignment[j] = static_cast<PixelReal>(a);
@@ -272,8 +276,12 @@ void Moccd::compute_window_weights(Real sigma, WindowWeights& out) const {
     w_out[j] = w_in[j] = 0;
     const Real distance_weight = table.bell(d * inv_sigma_hat) - cut;
     if (distance_weight <= 0) return;
-    if (outer) w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1) * distance_weight);
-    if (inner) w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1) * distance_weight);
+    if (outer) {
+      w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1, one_minus_gamma1) * distance_weight);
+    }
+    if (inner) {
+      w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1, one_minus_gamma1) * distance_weight);
+    }
   };
   if (two_sided) {
     for (int j = -h; j <= h; ++j) weigh(j, true, true);
