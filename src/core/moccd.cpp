@@ -334,14 +334,30 @@ void Moccd::local_statistics(int camera) {
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
     PixelReal out_w = 0, out_wi = 0, out_wii = 0, in_w = 0, in_wi = 0, in_wii = 0;
     if (!two_sided) {
-      for (int j = -h; j < 0; ++j) {
-        const PixelReal v = centre[j];
-        if (v >= 0) add_moments(w_in[j], v, in_w, in_wi, in_wii);
+      // The inner side's pixels j = -h..-1 and the outer side's j = 1..h side by side in the two
+      // lanes of a vector: each side's sums take its pixels in the same order as one at a time. A
+      // pixel without a grey value adds w = 0 and v = 0, which leaves the sums (all >= +0) as they
+      // are, rather than being skipped.
+      using Pair = PixelReal __attribute__((vector_size(2 * sizeof(PixelReal))));
+      const Pair zero = {0, 0};
+      Pair sw = zero, swi = zero, swii = zero;
+      for (int t = 0; t < h; ++t) {
+        const Pair v = {centre[t - h], centre[t + 1]};
+        const Pair w = {w_in[t - h], w_out[t + 1]};
+        const auto has_value = v >= zero;
+        const Pair wm = has_value ? w : zero;
+        const Pair vm = has_value ? v : zero;
+        const Pair wv = wm * vm;
+        sw += wm;
+        swi += wv;
+        swii += wv * vm;
       }
-      for (int j = 1; j <= h; ++j) {
-        const PixelReal v = centre[j];
-        if (v >= 0) add_moments(w_out[j], v, out_w, out_wi, out_wii);
-      }
+      in_w = sw[0];
+      in_wi = swi[0];
+      in_wii = swii[0];
+      out_w = sw[1];
+      out_wi = swi[1];
+      out_wii = swii[1];
     } else {
       for (int j = -h; j <= h; ++j) {
         const PixelReal v = centre[j];
