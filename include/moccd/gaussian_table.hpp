@@ -4,7 +4,6 @@
 // far below the grey-value noise the statistics see.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 
 #include "moccd/types.hpp"
@@ -18,19 +17,19 @@ class GaussianTable {
   static constexpr int kSize = static_cast<int>(2 * kRange) * kStepsPerUnit + 1;
 
   GaussianTable() {
-    // Point i of the grid; the last point is repeated one step beyond the range.
-    const auto cdf_at = [](int i) {
-      const Real u = -kRange + static_cast<Real>(std::min(i, kSize - 1)) / kStepsPerUnit;
-      return 0.5 * (1 + std::erf(u / std::sqrt(2.0)));
-    };
-    const auto density_at = [](int i) {
-      const Real u = -kRange + static_cast<Real>(std::min(i, kSize - 1)) / kStepsPerUnit;
-      return std::exp(-0.5 * u * u) / std::sqrt(2 * 3.14159265358979323846);
-    };
     for (int i = 0; i < kSize; ++i) {
-      entries_[i] = Entry{cdf_at(i), cdf_at(i + 1) - cdf_at(i), density_at(i),
-                          density_at(i + 1) - density_at(i)};
+      const Real u = -kRange + static_cast<Real>(i) / kStepsPerUnit;
+      entries_[i].cdf = 0.5 * (1 + std::erf(u / std::sqrt(2.0)));
+      entries_[i].density = std::exp(-0.5 * u * u) / std::sqrt(2 * 3.14159265358979323846);
     }
+    // The differences of the stored points, in a second pass: computed from the points' formulas
+    // in one expression, a target with fused multiply-add (aarch64) could contract them and round
+    // differently from the subtraction of the two stored values that lookup() did before.
+    for (int i = 0; i + 1 < kSize; ++i) {
+      entries_[i].cdf_step = entries_[i + 1].cdf - entries_[i].cdf;
+      entries_[i].density_step = entries_[i + 1].density - entries_[i].density;
+    }
+    entries_[kSize - 1].cdf_step = entries_[kSize - 1].density_step = 0;
   }
 
   // Phi(u) and phi(u) of the standard normal.

@@ -64,21 +64,22 @@ TEST(GaussianTable, TheLargestValueBelowTheRangeReadsNoEntryPastTheTable) {
 // straightforward interpolation between the two points (what the MOCCD's results were computed
 // with before), which this test rebuilds from std::erf and std::exp.
 TEST(GaussianTable, InterpolatesExactlyAsBetweenItsTwoPoints) {
-  const auto cdf_at = [](int i) {
+  // The points first, stored, then the interpolation between two stored points (as lookup() did
+  // before): so that a target with fused multiply-add contracts the same expression here.
+  static double cdf_points[GaussianTable::kSize], density_points[GaussianTable::kSize];
+  for (int i = 0; i < GaussianTable::kSize; ++i) {
     const double u = -GaussianTable::kRange + static_cast<double>(i) / GaussianTable::kStepsPerUnit;
-    return 0.5 * (1 + std::erf(u / std::sqrt(2.0)));
-  };
-  const auto density_at = [](int i) {
-    const double u = -GaussianTable::kRange + static_cast<double>(i) / GaussianTable::kStepsPerUnit;
-    return std::exp(-0.5 * u * u) / std::sqrt(2 * M_PI);
-  };
+    cdf_points[i] = 0.5 * (1 + std::erf(u / std::sqrt(2.0)));
+    density_points[i] = std::exp(-0.5 * u * u) / std::sqrt(2 * M_PI);
+  }
   int checked = 0;
   for (double u = -7.99; u < 7.99; u += 0.000917) {
     const double x = (u + GaussianTable::kRange) * GaussianTable::kStepsPerUnit;
     const int i = static_cast<int>(x);
     const double f = x - i;
-    const double cdf_expected = cdf_at(i) + f * (cdf_at(i + 1) - cdf_at(i));
-    const double density_expected = density_at(i) + f * (density_at(i + 1) - density_at(i));
+    const double cdf_expected = cdf_points[i] + f * (cdf_points[i + 1] - cdf_points[i]);
+    const double density_expected =
+        density_points[i] + f * (density_points[i + 1] - density_points[i]);
     double cdf, density;
     gaussian_table().lookup(u, &cdf, &density);
     DOUBLES_EQUAL(cdf_expected, cdf, 0);
