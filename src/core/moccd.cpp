@@ -395,51 +395,144 @@ void Moccd::local_statistics(int camera) {
   }
 }
 
-// The data part of the Gauss-Newton system for one camera. Per pixel, the expected grey value is
-// the fuzzy blend m_v = a m_out + (1 - a) m_in of the two sides; its derivative with respect to
+namespace {
+
+// One sample point's share of accumulate: its side statistics in the pixel arithmetic, its
+// window's weights and profile, and the pixels that enter its sums.
+struct PointTerms {
+  PixelReal inv_sigma, mean_out, mean_in, var_out, var_in, contrast;
+  const PixelReal* assignment;  // at j, j = -h..h
+  const PixelReal* density;
+  const float* centre;
+  int first, last;  // pixels j = first..last
+};
+
+// Adds the pixels j = from..to of one sample point to its normal sums (and, with_cost, its cost).
+// Per pixel, the expected grey value is the fuzzy blend m_v = a m_out + (1 - a) m_in of the two
+// sides, with variance s_v = a s_out + (1 - a) s_in; dm_v/dd = (m_out - m_in) a'(d).
+void add_pixels(const PointTerms& p, int from, int to, bool with_cost, PixelReal& information,
+                PixelReal& pull, PixelReal& cost) {
+  for (int j = from; j <= to; ++j) {
+    const PixelReal v = p.centre[j];
+    if (!(v >= 0)) continue;
+    const PixelReal a = p.assignment[j];
+    const PixelReal slope = p.contrast * p.density[j] * p.inv_sigma;
+    const PixelReal mean = a * p.mean_out + (1 - a) * p.mean_in;
+    const PixelReal var = a * p.var_out + (1 - a) * p.var_in;
+    const PixelReal inv_var = 1 / var;
+    const PixelReal residual = v - mean;
+    information += slope * slope * inv_var;
+    pull += slope * residual * inv_var;
+    if (with_cost) cost += residual * residual * inv_var + std::log(var);
+  }
+}
+
+// The normal sums of two sample points at once, point p0 in lane 0 and p1 in lane 1 of GCC
+// vectors of two PixelReal, over the pixels both have (the first `common` of each); the rest of
+// the longer one continues one pixel at a time. Each point's sums take its pixels in the same
+// order and with the same operations as add_pixels; a pixel without a grey value adds +0 to both
+// sums instead of being skipped, which leaves them as they are (neither is ever -0: both start
+// at +0).
+void accumulate_pair(const PointTerms& p0, const PointTerms& p1, PixelReal* information_of,
+                     PixelReal* pull_of) {
+  using Pair = PixelReal __attribute__((vector_size(2 * sizeof(PixelReal))));
+  const Pair zero = {0, 0}, one = {1, 1};
+  const Pair contrast = {p0.contrast, p1.contrast}, inv_sigma = {p0.inv_sigma, p1.inv_sigma};
+  const Pair mean_out = {p0.mean_out, p1.mean_out}, mean_in = {p0.mean_in, p1.mean_in};
+  const Pair var_out = {p0.var_out, p1.var_out}, var_in = {p0.var_in, p1.var_in};
+  const int common = std::max(0, std::min(p0.last - p0.first, p1.last - p1.first) + 1);
+  Pair information = zero, pull = zero;
+  for (int t = 0; t < common; ++t) {
+    const int j0 = p0.first + t, j1 = p1.first + t;
+    const Pair v = {p0.centre[j0], p1.centre[j1]};
+    const Pair a = {p0.assignment[j0], p1.assignment[j1]};
+    const Pair density = {p0.density[j0], p1.density[j1]};
+    const auto has_value = v >= zero;
+    const Pair slope = contrast * density * inv_sigma;
+    const Pair mean = a * mean_out + (one - a) * mean_in;
+    const Pair var = a * var_out + (one - a) * var_in;
+    const Pair inv_var = one / var;
+    const Pair residual = v - mean;
+    information += has_value ? slope * slope * inv_var : zero;
+    pull += has_value ? slope * residual * inv_var : zero;
+  }
+  PixelReal information0 = information[0], pull0 = pull[0], cost0 = 0;
+  PixelReal information1 = information[1], pull1 = pull[1], cost1 = 0;
+  add_pixels(p0, p0.first + common, p0.last, false, information0, pull0, cost0);
+  add_pixels(p1, p1.first + common, p1.last, false, information1, pull1, cost1);
+  information_of[0] = information0;
+  pull_of[0] = pull0;
+  information_of[1] = information1;
+  pull_of[1] = pull1;
+}
+
+}  // namespace
+
+// The data part of the Gauss-Newton system for one camera. The derivative of m_v with respect to
 // phi is (m_out - m_in) a'(d) dd/dphi with dd/dphi = -n^T J. Since dd/dphi is the same for every
 // pixel of a normal, the pixels reduce to two scalar sums per sample point (normal_sums_), which
-// assemble_normal_equations turns into one rank-1 update each.
+// assemble_normal_equations turns into one rank-1 update each. Without the cost (the iterations'
+// evaluations) the points go through accumulate_pair two at a time.
 void Moccd::accumulate(int camera, bool with_cost, CameraTerms& terms) {
   const CameraContour& contour = contours_[camera];
   terms.cost = 0;
   terms.valid_samples = 0;
+  const auto point_terms = [&](int k) {
+    const SideStats& st = stats_[camera][k];
+    const WindowWeights& weights = window_weights_[weights_of_[k]];
+    const int h = half_window_[camera][k];
+    PointTerms p;
+    p.inv_sigma = static_cast<PixelReal>(1.0 / sigma_[camera][k]);
+    p.mean_out = static_cast<PixelReal>(st.mean_out);
+    p.mean_in = static_cast<PixelReal>(st.mean_in);
+    p.var_out = static_cast<PixelReal>(st.var_out);
+    p.var_in = static_cast<PixelReal>(st.var_in);
+    p.contrast = static_cast<PixelReal>(st.mean_out - st.mean_in);
+    p.assignment = weights.assignment + kMaxHalfWindow;
+    p.density = weights.density + kMaxHalfWindow;
+    p.centre = profile_[camera][k] + h;
+    // Where the density is 0 a pixel adds exactly 0 to the normal sums: left out unless the
+    // cost is wanted.
+    p.first = with_cost ? -h : weights.first_slope;
+    p.last = with_cost ? h : weights.last_slope;
+    return p;
+  };
+  int waiting = -1;  // a point without its pair yet
+  PointTerms waiting_terms{};
   for (int k = 0; k < contour.sample_count; ++k) {
     NormalSums& sums = normal_sums_[camera][k];
     sums = NormalSums{false, 0, 0, 0};
-    const int h = half_window_[camera][k];
-    const SideStats& st = stats_[camera][k];
-    if (h == 0 || !st.valid) continue;
-    const PixelReal inv_sigma = static_cast<PixelReal>(1.0 / sigma_[camera][k]);
-    const PixelReal mean_out = static_cast<PixelReal>(st.mean_out);
-    const PixelReal mean_in = static_cast<PixelReal>(st.mean_in);
-    const PixelReal var_out = static_cast<PixelReal>(st.var_out);
-    const PixelReal var_in = static_cast<PixelReal>(st.var_in);
-    const PixelReal contrast = static_cast<PixelReal>(st.mean_out - st.mean_in);
-    const WindowWeights& weights = window_weights_[weights_of_[k]];
-    const PixelReal* assignment = weights.assignment + kMaxHalfWindow;
-    const PixelReal* density = weights.density + kMaxHalfWindow;
-    const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
-    PixelReal information = 0, pull = 0, cost = 0;
-    const auto add = [&](PixelReal v, PixelReal a, PixelReal a_density) {
-      const PixelReal slope = contrast * a_density * inv_sigma;  // dm_v/dd = (m_out - m_in) a'(d)
-      const PixelReal mean = a * mean_out + (1 - a) * mean_in;
-      const PixelReal var = a * var_out + (1 - a) * var_in;
-      const PixelReal inv_var = 1 / var;
-      const PixelReal residual = v - mean;
-      information += slope * slope * inv_var;
-      pull += slope * residual * inv_var;
-      if (with_cost) cost += residual * residual * inv_var + std::log(var);
-    };
-    const int first = with_cost ? -h : weights.first_slope;
-    const int last = with_cost ? h : weights.last_slope;
-    for (int j = first; j <= last; ++j) {
-      const PixelReal v = centre[j];
-      if (v >= 0) add(v, assignment[j], density[j]);
+    if (half_window_[camera][k] == 0 || !stats_[camera][k].valid) continue;
+    const PointTerms p = point_terms(k);
+    if (with_cost) {
+      PixelReal information = 0, pull = 0, cost = 0;
+      add_pixels(p, p.first, p.last, true, information, pull, cost);
+      sums.information = information;
+      sums.pull = pull;
+      terms.cost += cost;
+    } else if (waiting < 0) {
+      waiting = k;
+      waiting_terms = p;
+    } else {
+      PixelReal information[2], pull[2];
+      accumulate_pair(waiting_terms, p, information, pull);
+      normal_sums_[camera][waiting].information = information[0];
+      normal_sums_[camera][waiting].pull = pull[0];
+      sums.information = information[1];
+      sums.pull = pull[1];
+      waiting = -1;
     }
+  }
+  if (waiting >= 0) {
+    NormalSums& sums = normal_sums_[camera][waiting];
+    PixelReal information = 0, pull = 0, cost = 0;
+    add_pixels(waiting_terms, waiting_terms.first, waiting_terms.last, false, information, pull,
+               cost);
     sums.information = information;
     sums.pull = pull;
-    terms.cost += cost;
+  }
+  for (int k = 0; k < contour.sample_count; ++k) {
+    NormalSums& sums = normal_sums_[camera][k];
     sums.used = sums.information > 0;
     if (sums.used) ++terms.valid_samples;
   }
