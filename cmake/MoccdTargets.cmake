@@ -23,3 +23,10 @@ function(moccd_folder_executable DIR)
   target_link_libraries(${name} PRIVATE moccd_build_flags ${ARG_LIBS})
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
+
+# Precompiled headers (CI time): Eigen and the standard headers most files include, parsed once
+# for many files instead of once a file. Building the header costs about 7 s of CPU and saves
+# about 1 s a file, so only the test binaries (one header for all, tests/CMakeLists.txt) and the
+# renderer (15 files) use it; the other libraries came out even or slower with a header each.
+set(MOCCD_PCH_HEADERS <Eigen/Dense> <algorithm> <cmath> <cstdint> <cstdio> <cstring> <memory>
+    <string> <vector>)

@@ -33,5 +33,7 @@ function(moccd_test_folder DIR)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE moccd_build_flags moccd_test_support ${ARG_LIBS})
   target_compile_definitions(${target} PRIVATE MOCCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # One precompiled header for all test binaries (same flags), built with the test runner's.
+  target_precompile_headers(${target} REUSE_FROM moccd_test_support)
   moccd_discover_test_groups(${target})
 endfunction()

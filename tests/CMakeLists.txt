@@ -4,6 +4,7 @@ add_library(moccd_test_support STATIC support/main.cpp support/heap_counter.cpp
 target_link_libraries(moccd_test_support PUBLIC CppUTest::CppUTestExt CppUTest::CppUTest moccd Threads::Threads
                       PRIVATE moccd_build_flags)
 target_include_directories(moccd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_precompile_headers(moccd_test_support PRIVATE ${MOCCD_PCH_HEADERS})
 # Builds whose tests run many times slower than the optimised host build (the sanitizers; an
 # emulator running cross-built tests) run the shorter loops of support/test_length.hpp.
 if(MOCCD_SANITIZE OR CMAKE_CROSSCOMPILING_EMULATOR)
@@ -39,3 +40,5 @@ foreach(dir IN LISTS test_dirs)
     moccd_test_folder(${dir} LIBS ${project_libs} ${reference_libs})
   endif()
 endforeach()
+# After the test groups: the longest tests start first under ctest -j (see the file).
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_costs.cmake)
