@@ -704,11 +704,11 @@ def main():
     w("")
     if top and bench.has("BM_MoccdFit"):
         pixel_loops = sum(share for _, share, name in top
-                          if re.search(r"sample_normals|local_statistics|accumulate|confirmation", name))
+                          if re.search(r"sample_normals|sample_inside|window_weights|local_statistics|accumulate|confirmation", name))
         geometry = sum(share for _, share, name in top if re.search(r"Akima|Contour|Dual|limb|project", name))
         fits = bench.counter("BM_MoccdFit", "fits")
         iters = bench.counter("BM_MoccdFit", "iterations") / fits
-        w(f"The pixel loops of the MOCCD (sampling the normals, the local statistics, the normal equations, "
+        w(f"The pixel loops of the MOCCD (sampling the normals, their window weights, the local statistics, the normal equations, "
           f"the confirmation) take {pixel_loops:.0f} % of the instructions of a frame; the contour with its "
           f"dual-number Jacobians {geometry:.0f} % (of the functions listed above). A default fit runs "
           f"{iters:.1f} iterations here (cap: max_iterations = {ctx.get('moccd_max_iterations', '?')}), and "
