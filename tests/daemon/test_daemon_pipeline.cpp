@@ -209,6 +209,7 @@ struct Fixture {
   std::unique_ptr<Pipeline> pipeline = std::make_unique<Pipeline>();
   Controller controller;
   Message error;
+  int passes = 1;  // > 1: the replay loops over the sequence this many times
 
   // silent_after >= 0: the source goes silent after that many sets; camera_timeout: and reports
   // that as a per-camera timeout once.
@@ -223,6 +224,8 @@ struct Fixture {
     file.sequence_dir = dir;
     file.playback = pacing == Pacing::kRecordedRate ? hal::PlaybackMode::kRecordedRate
                                                     : hal::PlaybackMode::kAsFastAsPossible;
+    file.loop = passes > 1;
+    file.passes = static_cast<std::uint64_t>(passes);
     source.reset(new hal::FileCapture(file));
     CHECK_TEXT(ok(source->init_status()), source->last_error().c_str());
     hal::CaptureSource* input = source.get();
@@ -502,8 +505,14 @@ TEST(DaemonPipeline, AStuckTrackingThreadIsReportedLostAndWithholdsTheWatchdog) 
   constexpr int kStallMs = 300;
   constexpr std::uint64_t kAtFrame = 5;
   constexpr std::uint64_t kWatchdogUs = 100000;  // a keep-alive due every 50 ms
+  // Frame sets must keep arriving until the stall is over: the alerts say camera lost once they
+  // stop, and the tracker cannot be seen to go on. One pass lasts 1.6 s; a stall placed at frame 36
+  // or 39 of it failed this test on the host, as a tracker slowed down by qemu on a loaded machine
+  // reaches frame 5 late. Three passes last 4.8 s.
+  constexpr int kPasses = 3;
   Fixture fx;
   fx.config->stall_timeout_ms = kStallMs;
+  fx.passes = kPasses;
   fx.init("stall", Pacing::kRecordedRate, false);
   StallHook hook;
   hook.at_frame = kAtFrame;
@@ -542,6 +551,7 @@ TEST(DaemonPipeline, AStuckTrackingThreadIsReportedLostAndWithholdsTheWatchdog) 
   const bool alive_stuck_end = fx.pipeline->alive();
   fx.controller.drain();
   const bool stall_reported_while_stuck = fx.controller.stall_seen;
+  const std::uint64_t results_while_stuck = fx.controller.results;
   hook.released.store(true);
 
   service.join();
@@ -569,8 +579,8 @@ TEST(DaemonPipeline, AStuckTrackingThreadIsReportedLostAndWithholdsTheWatchdog) 
   CHECK_TEXT(listener.watchdog.load() > keepalives_stuck_end, "no keep-alive after the tracker went on");
   // After the stall the frames flow again: the stuck frame and later ones are tracked and published
   // (the camera's frames meanwhile were dropped and counted), the stream ends with the shutdown.
-  CHECK(fx.controller.last_result_frame > hook.stuck_frame.load());
-  UNSIGNED_LONGLONGS_EQUAL(kFrames, s.frames_captured);
+  CHECK_TEXT(fx.controller.results > results_while_stuck, "no result after the tracker went on");
+  UNSIGNED_LONGLONGS_EQUAL(kPasses * kFrames, s.frames_captured);
   UNSIGNED_LONGLONGS_EQUAL(s.frames_captured, s.frames_tracked + s.frames_dropped);
   CHECK(s.frames_dropped > 0);
   UNSIGNED_LONGLONGS_EQUAL(1, fx.controller.shutdowns);
