@@ -110,37 +110,28 @@ int main(int argc, char** argv) {
       status = kExitRunFailed;
     }
   }
-  if (!options.json_file.empty()) {
-    if (write_text_file(options.json_file, json_text(report), error)) {
-      std::printf("report: %s\n", options.json_file.c_str());
+  // Each output is written or its error reported; one that fails fails the run, the others still go.
+  const auto report_write = [&](bool written, const char* label, const std::string& path) {
+    if (written) {
+      std::printf("%s: %s\n", label, path.c_str());
     } else {
       std::fprintf(stderr, "moccd-eval: %s\n", error.c_str());
       status = kExitRunFailed;
     }
+  };
+  if (!options.json_file.empty()) {
+    report_write(write_text_file(options.json_file, json_text(report), error), "report", options.json_file);
   }
   if (!options.plot_file.empty()) {
-    if (write_plot(histogram_drawing(report.summary, plot_title(report)), options.plot_file, error)) {
-      std::printf("histogram: %s\n", options.plot_file.c_str());
-    } else {
-      std::fprintf(stderr, "moccd-eval: %s\n", error.c_str());
-      status = kExitRunFailed;
-    }
+    report_write(write_plot(histogram_drawing(report.summary, plot_title(report)), options.plot_file, error),
+                 "histogram", options.plot_file);
   }
   if (!options.trace_file.empty()) {
-    if (write_text_file(options.trace_file, trace_csv(report.runs), error)) {
-      std::printf("trace: %s\n", options.trace_file.c_str());
-    } else {
-      std::fprintf(stderr, "moccd-eval: %s\n", error.c_str());
-      status = kExitRunFailed;
-    }
+    report_write(write_text_file(options.trace_file, trace_csv(report.runs), error), "trace", options.trace_file);
   }
   if (!options.bank_trace_file.empty()) {
-    if (write_text_file(options.bank_trace_file, bank_trace_csv(report.runs), error)) {
-      std::printf("bank trace: %s\n", options.bank_trace_file.c_str());
-    } else {
-      std::fprintf(stderr, "moccd-eval: %s\n", error.c_str());
-      status = kExitRunFailed;
-    }
+    report_write(write_text_file(options.bank_trace_file, bank_trace_csv(report.runs), error), "bank trace",
+                 options.bank_trace_file);
   }
   if (!options.overlay_dir.empty()) {
     int images = 0;
