@@ -257,7 +257,11 @@ def main():
     w("|---|---|---|")
     med = spread(frame3_cpu)
     if med:
-        w(f"| median frame time <= 5 ms (aim 2 ms) | {fmt_spread(frame3_cpu)} CPU a frame (wall {fmt_spread(frame3_wall)}) "
+        screen = spread(bench.seconds("BM_CameraScreen/0", "cpu"))
+        screen_text = (f"; the daemon's camera screen adds {fmt_time(screen[0])} CPU a set before it "
+                       "(`BM_CameraScreen/0`, under Every benchmark)" if screen else "")
+        w(f"| median frame time <= 5 ms (aim 2 ms) | {fmt_spread(frame3_cpu)} CPU a frame (wall {fmt_spread(frame3_wall)}; "
+          f"`Tracker::step`{screen_text}) "
           f"| {'yes' if med[0] <= 5e-3 else f'no, {med[0] / 5e-3:.1f} times the target'} |")
     if slopes:
         m = slopes["fastest"]
@@ -352,6 +356,8 @@ def main():
     row("BM_ParticleFilterFrame/iterations:6", "reference pf frame (10000 particles, 1 thread)")
     row("BM_ActiveContourFrame/iterations:20", "reference ac frame ({ca, cv, cp})")
     row("BM_FileHalReadFrameSet", "file HAL: acquire + release one set of 3 PGM images")
+    row("BM_CameraScreen/0", "camera screen (the daemon, every set): the sequence's 3 images")
+    row("BM_CameraScreen/1", "camera screen, worst case: 3 noise images (every tile read, no camera kept)")
     w("")
 
     # --- Cost against work ---
