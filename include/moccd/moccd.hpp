@@ -15,20 +15,12 @@
 #include "moccd/image.hpp"
 #include "moccd/limb_model.hpp"
 #include "moccd/moccd_params.hpp"
+#include "moccd/pixel_sums.hpp"
 #include "moccd/rig.hpp"
 #include "moccd/status.hpp"
 #include "moccd/types.hpp"
 
 namespace moccd {
-
-// Arithmetic of the MOCCD's per-pixel loops (sampling, local statistics, normal sums): double, or
-// float in a build with MOCCD_PIXEL_FLOAT (CMake option of that name); positions along the normals
-// and everything per sample point stay in Real. docs/performance.md measures both.
-#ifdef MOCCD_PIXEL_FLOAT
-using PixelReal = float;
-#else
-using PixelReal = double;
-#endif
 
 // Why a fit is not usable. kNone means it converged or ran out of iterations with a sane result.
 enum class FitFailure : std::uint8_t {

@@ -8,6 +8,7 @@
 
 #include "moccd/angles.hpp"
 #include "moccd/gaussian_table.hpp"
+#include "moccd/pixel_sums.hpp"
 #include "moccd/quadratic_form.hpp"
 
 namespace moccd {
@@ -101,13 +102,6 @@ inline Real side_weight(Real assignment, Real gamma1, Real one_minus_gamma1) {
   const Real x = (assignment - gamma1) / one_minus_gamma1;
   const Real x2 = x * x;
   return x2 * x2 * x2;
-}
-
-// Adds one pixel of grey value v with weight w to a side's moments.
-inline void add_moments(PixelReal w, PixelReal v, PixelReal& sw, PixelReal& swi, PixelReal& swii) {
-  sw += w;
-  swi += w * v;
-  swii += w * v * v;
 }
 
 bool all_finite(const PhiCov& m) { return m.allFinite(); }
@@ -332,46 +326,23 @@ void Moccd::local_statistics(int camera) {
     const PixelReal* w_out = weights.w_out + kMaxHalfWindow;
     const PixelReal* w_in = weights.w_in + kMaxHalfWindow;
     const float* centre = profile_[camera][k] + h;  // centre[j], j = -h..h
-    PixelReal out_w = 0, out_wi = 0, out_wii = 0, in_w = 0, in_wi = 0, in_wii = 0;
+    SideMoments outer, inner;
     if (!two_sided) {
-      // The inner side's pixels j = -h..-1 and the outer side's j = 1..h side by side in the two
-      // lanes of a vector: each side's sums take its pixels in the same order as one at a time. A
-      // pixel without a grey value adds w = 0 and v = 0, which leaves the sums (all >= +0) as they
-      // are, rather than being skipped.
-      using Pair = PixelReal __attribute__((vector_size(2 * sizeof(PixelReal))));
-      const Pair zero = {0, 0};
-      Pair sw = zero, swi = zero, swii = zero;
-      for (int t = 0; t < h; ++t) {
-        const Pair v = {centre[t - h], centre[t + 1]};
-        const Pair w = {w_in[t - h], w_out[t + 1]};
-        const auto has_value = v >= zero;
-        const Pair wm = has_value ? w : zero;
-        const Pair vm = has_value ? v : zero;
-        const Pair wv = wm * vm;
-        sw += wm;
-        swi += wv;
-        swii += wv * vm;
-      }
-      in_w = sw[0];
-      in_wi = swi[0];
-      in_wii = swii[0];
-      out_w = sw[1];
-      out_wi = swi[1];
-      out_wii = swii[1];
+      one_sided_moments(centre, w_in, w_out, h, inner, outer);
     } else {
       for (int j = -h; j <= h; ++j) {
         const PixelReal v = centre[j];
         if (v < 0) continue;
-        add_moments(w_out[j], v, out_w, out_wi, out_wii);
-        add_moments(w_in[j], v, in_w, in_wi, in_wii);
+        add_moments(w_out[j], v, outer);
+        add_moments(w_in[j], v, inner);
       }
     }
-    moments[kOutW] = out_w;
-    moments[kOutWI] = out_wi;
-    moments[kOutWII] = out_wii;
-    moments[kInW] = in_w;
-    moments[kInWI] = in_wi;
-    moments[kInWII] = in_wii;
+    moments[kOutW] = outer.w;
+    moments[kOutWI] = outer.wi;
+    moments[kOutWII] = outer.wii;
+    moments[kInW] = inner.w;
+    moments[kInWI] = inner.wi;
+    moments[kInWII] = inner.wii;
   }
 
   // Smoothing along the curve with an exponential kernel over the sample index. The six sums of a
@@ -394,79 +365,6 @@ void Moccd::local_statistics(int camera) {
                 params_.variance_floor;
   }
 }
-
-namespace {
-
-// One sample point's share of accumulate: its side statistics in the pixel arithmetic, its
-// window's weights and profile, and the pixels that enter its sums.
-struct PointTerms {
-  PixelReal inv_sigma, mean_out, mean_in, var_out, var_in, contrast;
-  const PixelReal* assignment;  // at j, j = -h..h
-  const PixelReal* density;
-  const float* centre;
-  int first, last;  // pixels j = first..last
-};
-
-// Adds the pixels j = from..to of one sample point to its normal sums (and, with_cost, its cost).
-// Per pixel, the expected grey value is the fuzzy blend m_v = a m_out + (1 - a) m_in of the two
-// sides, with variance s_v = a s_out + (1 - a) s_in; dm_v/dd = (m_out - m_in) a'(d).
-void add_pixels(const PointTerms& p, int from, int to, bool with_cost, PixelReal& information,
-                PixelReal& pull, PixelReal& cost) {
-  for (int j = from; j <= to; ++j) {
-    const PixelReal v = p.centre[j];
-    if (!(v >= 0)) continue;
-    const PixelReal a = p.assignment[j];
-    const PixelReal slope = p.contrast * p.density[j] * p.inv_sigma;
-    const PixelReal mean = a * p.mean_out + (1 - a) * p.mean_in;
-    const PixelReal var = a * p.var_out + (1 - a) * p.var_in;
-    const PixelReal inv_var = 1 / var;
-    const PixelReal residual = v - mean;
-    information += slope * slope * inv_var;
-    pull += slope * residual * inv_var;
-    if (with_cost) cost += residual * residual * inv_var + std::log(var);
-  }
-}
-
-// The normal sums of two sample points at once, point p0 in lane 0 and p1 in lane 1 of GCC
-// vectors of two PixelReal, over the pixels both have (the first `common` of each); the rest of
-// the longer one continues one pixel at a time. Each point's sums take its pixels in the same
-// order and with the same operations as add_pixels; a pixel without a grey value adds +0 to both
-// sums instead of being skipped, which leaves them as they are (neither is ever -0: both start
-// at +0).
-void accumulate_pair(const PointTerms& p0, const PointTerms& p1, PixelReal* information_of,
-                     PixelReal* pull_of) {
-  using Pair = PixelReal __attribute__((vector_size(2 * sizeof(PixelReal))));
-  const Pair zero = {0, 0}, one = {1, 1};
-  const Pair contrast = {p0.contrast, p1.contrast}, inv_sigma = {p0.inv_sigma, p1.inv_sigma};
-  const Pair mean_out = {p0.mean_out, p1.mean_out}, mean_in = {p0.mean_in, p1.mean_in};
-  const Pair var_out = {p0.var_out, p1.var_out}, var_in = {p0.var_in, p1.var_in};
-  const int common = std::max(0, std::min(p0.last - p0.first, p1.last - p1.first) + 1);
-  Pair information = zero, pull = zero;
-  for (int t = 0; t < common; ++t) {
-    const int j0 = p0.first + t, j1 = p1.first + t;
-    const Pair v = {p0.centre[j0], p1.centre[j1]};
-    const Pair a = {p0.assignment[j0], p1.assignment[j1]};
-    const Pair density = {p0.density[j0], p1.density[j1]};
-    const auto has_value = v >= zero;
-    const Pair slope = contrast * density * inv_sigma;
-    const Pair mean = a * mean_out + (one - a) * mean_in;
-    const Pair var = a * var_out + (one - a) * var_in;
-    const Pair inv_var = one / var;
-    const Pair residual = v - mean;
-    information += has_value ? slope * slope * inv_var : zero;
-    pull += has_value ? slope * residual * inv_var : zero;
-  }
-  PixelReal information0 = information[0], pull0 = pull[0], cost0 = 0;
-  PixelReal information1 = information[1], pull1 = pull[1], cost1 = 0;
-  add_pixels(p0, p0.first + common, p0.last, false, information0, pull0, cost0);
-  add_pixels(p1, p1.first + common, p1.last, false, information1, pull1, cost1);
-  information_of[0] = information0;
-  pull_of[0] = pull0;
-  information_of[1] = information1;
-  pull_of[1] = pull1;
-}
-
-}  // namespace
 
 // The data part of the Gauss-Newton system for one camera. The derivative of m_v with respect to
 // phi is (m_out - m_in) a'(d) dd/dphi with dd/dphi = -n^T J. Since dd/dphi is the same for every
