@@ -119,7 +119,8 @@ class alignas(64) Moccd {
                       int* sampled);
   struct WindowWeights;  // below, with the storage
   int half_window_of(Real sigma) const;
-  void compute_window_weights(Real sigma, WindowWeights& out) const;
+  // h: half_window_of(sigma), which the caller has.
+  void compute_window_weights(Real sigma, int h, WindowWeights& out) const;
   void local_statistics(int camera);
   void accumulate(int camera, bool with_cost, CameraTerms& terms);
   void assemble_normal_equations(const Rig& rig);
@@ -129,6 +130,7 @@ class alignas(64) Moccd {
 
   MoccdParams params_;
   Real window_reach_ = 0;  // sqrt(2 gamma2): the distance weight's reach in units of sigma_hat
+  Real distance_cut_ = 0;  // exp(-gamma2): what the distance weight subtracts
   PersonDimensions person_{};
   LimbContour limb_;
   MoccdResult result_;

@@ -153,6 +153,7 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
   params_ = params;
   person_ = person;
   window_reach_ = std::sqrt(2 * params.gamma2);
+  distance_cut_ = std::exp(-params.gamma2);
   const Real scale = params.smoothing_samples;
   smoothing_reach_ = std::min(capacity::kMaxSamplePoints - 1,
                               scale > 0 ? static_cast<int>(std::ceil(3 * scale)) : 0);
@@ -160,8 +161,10 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
     const Real w = scale > 0 ? std::exp(-i / scale) : 1;
     smoothing_kernel_[smoothing_reach_ + i] = smoothing_kernel_[smoothing_reach_ - i] = w;
   }
-  compute_window_weights(params.min_sigma_px, window_weights_[0]);
-  compute_window_weights(params.max_sigma_px, window_weights_[1]);
+  compute_window_weights(params.min_sigma_px, half_window_of(params.min_sigma_px),
+                         window_weights_[0]);
+  compute_window_weights(params.max_sigma_px, half_window_of(params.max_sigma_px),
+                         window_weights_[1]);
   return limb_.configure(person, params.samples_per_camera, error);
 }
 
@@ -237,15 +240,14 @@ int Moccd::half_window_of(Real sigma) const {
 
 // The per-pixel weights of a window with uncertainty sigma: Hanek's fuzzy assignment and the
 // distance weighting, which tell how much each pixel counts in each side's statistics.
-void Moccd::compute_window_weights(Real sigma, WindowWeights& out) const {
+void Moccd::compute_window_weights(Real sigma, int h, WindowWeights& out) const {
   const GaussianTable& table = gaussian_table();
-  const Real cut = std::exp(-params_.gamma2);
+  const Real cut = distance_cut_;  // computed once in configure(), not for every window
   const Real gamma1 = params_.gamma1;
   // The table's assignment is below 1/2 for d < 0, exactly 1/2 at d = 0 and above 1/2 for d > 0:
   // with gamma1 >= 1/2 (the default) a pixel weighs on the side it lies on only, and the pixel at
   // d = 0 on neither.
   const bool two_sided = gamma1 < 0.5;
-  const int h = half_window_of(sigma);
   out.sigma = sigma;
   out.h = h;
   const Real sigma_hat = params_.gamma3 * sigma + params_.gamma4;
@@ -318,7 +320,7 @@ void Moccd::local_statistics(int camera) {
       entry = last_entry;
     } else {
       entry = next_entry++;
-      compute_window_weights(sigma, window_weights_[entry]);
+      compute_window_weights(sigma, h, window_weights_[entry]);
     }
     last_entry = entry;
     weights_of_[k] = entry;
