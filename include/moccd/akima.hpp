@@ -47,26 +47,28 @@ class Akima {
     m(n - 1) = 2.0 * m(n - 2) - m(n - 3);
     m(n) = 3.0 * m(n - 2) - 2.0 * m(n - 3);
 
+    // Akima's slope at each knot i = 0..n-1 from its weights |m(i+1) - m(i)| and
+    // |m(i-1) - m(i-2)|, computed once: interval i uses it at its left knot and interval i - 1 at
+    // its right knot, as they did when each interval computed both. A knot whose weights both
+    // vanish has none (GSL's conventions above).
+    T weight_sums[MaxKnots];
+    T knot_slopes[MaxKnots];
+    for (int i = 0; i < n; ++i) {
+      weight_sums[i] = abs(m(i + 1) - m(i)) + abs(m(i - 1) - m(i - 2));
+      if (value_of(weight_sums[i]) == 0) continue;
+      const T alpha = abs(m(i - 1) - m(i - 2)) / weight_sums[i];
+      knot_slopes[i] = (1.0 - alpha) * m(i - 1) + alpha * m(i);
+    }
     for (int i = 0; i + 1 < n; ++i) {
-      // Akima's weights of knot i: |m(i+1) - m(i)| and |m(i-1) - m(i-2)|.
-      const T weight_sum = abs(m(i + 1) - m(i)) + abs(m(i - 1) - m(i - 2));
-      if (value_of(weight_sum) == 0) {
+      if (value_of(weight_sums[i]) == 0) {
         b_[i] = m(i);
         c_[i] = 0.0;
         d_[i] = 0.0;
         continue;
       }
       const T h = x[i + 1] - x[i];
-      const T alpha = abs(m(i - 1) - m(i - 2)) / weight_sum;
-      const T slope_left = (1.0 - alpha) * m(i - 1) + alpha * m(i);
-      const T next_sum = abs(m(i + 2) - m(i + 1)) + abs(m(i) - m(i - 1));
-      T slope_right;
-      if (value_of(next_sum) == 0) {
-        slope_right = m(i);
-      } else {
-        const T alpha_next = abs(m(i) - m(i - 1)) / next_sum;
-        slope_right = (1.0 - alpha_next) * m(i) + alpha_next * m(i + 1);
-      }
+      const T& slope_left = knot_slopes[i];
+      const T& slope_right = value_of(weight_sums[i + 1]) == 0 ? m(i) : knot_slopes[i + 1];
       b_[i] = slope_left;
       c_[i] = (3.0 * m(i) - 2.0 * slope_left - slope_right) / h;
       d_[i] = (slope_left + slope_right - 2.0 * m(i)) / (h * h);
@@ -105,7 +107,12 @@ class Akima {
   // derivative's own derivatives are not computed (the contour needs the tangent, not its
   // Jacobian). The slope is the value part of eval()'s derivative, bit for bit.
   T eval_with_slope(const T& x, Real* slope) const {
-    const int i = interval(value_of(x));
+    return eval_with_slope_in(interval(value_of(x)), x, slope);
+  }
+
+  // eval_with_slope() in interval i, which must be interval(value_of(x)): for curves that share
+  // their knots' x (the contour's two coordinates over one curve parameter), found once for both.
+  T eval_with_slope_in(int i, const T& x, Real* slope) const {
     const T dx = x - x_[i];
     const Real dxv = value_of(dx);
     *slope = value_of(b_[i]) + dxv * (2.0 * value_of(c_[i]) + 3.0 * value_of(d_[i]) * dxv);

@@ -100,8 +100,9 @@ Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour&
     // Fixed relative position: s_k / S does not depend on phi.
     const D s_k = total * (static_cast<Real>(k) / (samples_ - 1));
     Real tx, ty;
-    const D x = curve_x.eval_with_slope(s_k, &tx);
-    const D y = curve_y.eval_with_slope(s_k, &ty);
+    const int interval = curve_x.interval(s_k.v);  // curve_y's too: both have the knots s
+    const D x = curve_x.eval_with_slope_in(interval, s_k, &tx);
+    const D y = curve_y.eval_with_slope_in(interval, s_k, &ty);
     sample.point = Vec2(x.v, y.v);
     sample.jacobian.row(0) = x.d.transpose();
     sample.jacobian.row(1) = y.d.transpose();
@@ -109,7 +110,7 @@ Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour&
     {
       // Width across the limb: between the two outline points of each cross-section, i and
       // kPoints - 1 - i, linear along the curve between control points.
-      const int i = std::min(curve_x.interval(s_k.v), kPoints - 2);
+      const int i = std::min(interval, kPoints - 2);
       const auto width_at = [&](int c) {
         return (out.control_points[c] - out.control_points[kPoints - 1 - c]).norm();
       };
@@ -120,7 +121,7 @@ Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour&
     if (!(tangent.norm() > 1e-9)) {
       // A stationary point of the cubic (possible only at a cusp of the control polygon): the
       // direction of the chord of its interval stands in for the tangent.
-      const int i = curve_x.interval(s_k.v);
+      const int i = interval;
       tangent = out.control_points[i + 1] - out.control_points[i];
     }
     tangent.normalize();
