@@ -118,6 +118,7 @@ class alignas(64) Moccd {
   bool sample_normals(int camera, const ImageView& image, const PhiCov& cov, int* saturated,
                       int* sampled);
   struct WindowWeights;  // below, with the storage
+  Real quantised_sigma(Real sigma) const;
   int half_window_of(Real sigma) const;
   // h: half_window_of(sigma), which the caller has.
   void compute_window_weights(Real sigma, int h, WindowWeights& out) const;
@@ -130,6 +131,7 @@ class alignas(64) Moccd {
 
   MoccdParams params_;
   Real window_reach_ = 0;  // sqrt(2 gamma2): the distance weight's reach in units of sigma_hat
+  Real log_sigma_step_ = 0;  // ln(1 + sigma_quantum), 0 when sigma is not quantised
   Real distance_cut_ = 0;  // exp(-gamma2): what the distance weight subtracts
   PersonDimensions person_{};
   LimbContour limb_;

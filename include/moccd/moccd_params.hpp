@@ -34,6 +34,11 @@ struct MoccdParams {
   // range: below 0.5 px the erf assignment is sharper than the optics (blur, antialiasing).
   Real min_sigma_px = 0.5;
   Real max_sigma_px = 20.0;
+  // 0: sigma is used as computed. q > 0 (up to 0.5): sigma is rounded to the log grid
+  // min_sigma_px (1+q)^i, so that sample points with nearly the same sigma share one set of window
+  // weights. q = 0.01 / 0.02 cut the instructions a window pixel an iteration by 5.3 / 11.0 % but
+  // lost on the standard suite (76.2 to 66.7 / 69.0 %), so 0 stays (docs/moccd.md).
+  Real sigma_quantum = 0;
 
   // Hanek and Beetz (IJCV 2004): gamma1 = 0.5 keeps only pixels confidently on a side for its
   // statistics; gamma2 = 4 cuts the distance weight; sigma_hat = gamma3 sigma + gamma4 widens the

@@ -146,7 +146,8 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
       !(params.min_radius > 0 && params.max_radius > params.min_radius) ||
       !(params.robust_tukey_c >= 0) || !(params.robust_min_scale_px > 0) ||
       !(params.inner_reach_of_width >= 0) || !(params.min_inner_reach_px >= 0) ||
-      !(params.max_wrist_bend >= 0 && params.max_wrist_bend <= kPi)) {
+      !(params.max_wrist_bend >= 0 && params.max_wrist_bend <= kPi) ||
+      !(params.sigma_quantum >= 0 && params.sigma_quantum <= 0.5)) {
     error.set("moccd: a parameter is out of its range (see moccd_params.hpp)");
     return Status::kInvalidArgument;
   }
@@ -154,6 +155,7 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
   person_ = person;
   window_reach_ = std::sqrt(2 * params.gamma2);
   distance_cut_ = std::exp(-params.gamma2);
+  log_sigma_step_ = params.sigma_quantum > 0 ? std::log1p(params.sigma_quantum) : 0;
   const Real scale = params.smoothing_samples;
   smoothing_reach_ = std::min(capacity::kMaxSamplePoints - 1,
                               scale > 0 ? static_cast<int>(std::ceil(3 * scale)) : 0);
@@ -186,8 +188,8 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
     const Row9 row = s.normal.transpose() * s.jacobian;
     const Real variance = quadratic_form(row, cov);
     if (!std::isfinite(variance)) return false;
-    const Real sigma =
-        std::clamp(std::sqrt(std::max<Real>(0, variance)), params_.min_sigma_px, params_.max_sigma_px);
+    const Real sigma = quantised_sigma(
+        std::clamp(std::sqrt(std::max<Real>(0, variance)), params_.min_sigma_px, params_.max_sigma_px));
     const int h = half_window_of(sigma);
     sigma_[camera][k] = sigma;
     half_window_[camera][k] = h;
@@ -228,6 +230,14 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
   }
   *saturated += saturated_here;
   return true;
+}
+
+// sigma on the grid min_sigma_px (1 + sigma_quantum)^i (nearest in log), within the clamp range;
+// sigma itself when sigma_quantum is 0.
+Real Moccd::quantised_sigma(Real sigma) const {
+  if (log_sigma_step_ == 0) return sigma;
+  const Real steps = std::round(std::log(sigma / params_.min_sigma_px) / log_sigma_step_);
+  return std::min(params_.max_sigma_px, params_.min_sigma_px * std::exp(steps * log_sigma_step_));
 }
 
 // Window half-length (pixels) for an uncertainty sigma along the normal: where Hanek's distance

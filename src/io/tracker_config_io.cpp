@@ -24,6 +24,7 @@ const RealParam kMoccdReals[] = {
     {"pixel_step", &MoccdParams::pixel_step, 0.25, 4},
     {"min_sigma_px", &MoccdParams::min_sigma_px, 0.01, 100},
     {"max_sigma_px", &MoccdParams::max_sigma_px, 0.1, 1000},
+    {"sigma_quantum", &MoccdParams::sigma_quantum, 0, 0.5},
     {"gamma1", &MoccdParams::gamma1, 0, 1},
     {"gamma2", &MoccdParams::gamma2, 0.1, 100},
     {"gamma3", &MoccdParams::gamma3, 0.1, 100},

@@ -41,6 +41,7 @@ TrackerConfig off_default() {
   t.moccd.max_iterations = 10;
   t.moccd.gamma1 = 0.1;
   t.moccd.min_radius = 0.02;
+  t.moccd.sigma_quantum = 0.015;
   return t;
 }
 
@@ -101,6 +102,9 @@ TEST(EvalTrackerSettings, AssignmentsSetNestedAndTopLevelKeys) {
   const TrackerConfig& t = settings.config();
   LONGS_EQUAL(10, t.moccd.max_iterations);
   DOUBLES_EQUAL(0.25, t.moccd.gamma1, 0);
+  DOUBLES_EQUAL(0, TrackerConfig{}.moccd.sigma_quantum, 0);
+  CHECK_TEXT(settings.assign("tracker.moccd.sigma_quantum=0.02", error), error.c_str());
+  DOUBLES_EQUAL(0.02, settings.config().moccd.sigma_quantum, 0);
   LONGS_EQUAL(2, t.model_count);
   CHECK(t.models[0] == MotionModel::kConstantVelocity);
   CHECK(t.models[1] == MotionModel::kConstantAcceleration);
@@ -138,6 +142,8 @@ TEST(EvalTrackerSettings, AValueOutOfRangeIsNamedWithTheRange) {
   expect_refused("tracker.moccd.samples_per_camera=97", "tracker.moccd.samples_per_camera: must be in [4, 96]");
   expect_refused("tracker.moccd.max_half_window=41", "tracker.moccd.max_half_window: must be in [1, 40]");
   expect_refused("tracker.moccd.gamma1=fast", "tracker.moccd.gamma1: must be a number");
+  expect_refused("tracker.moccd.sigma_quantum=0.6", "tracker.moccd.sigma_quantum: must be in [0, 0.5]");
+  expect_refused("tracker.moccd.sigma_quantum=-0.01", "tracker.moccd.sigma_quantum: must be in [0, 0.5]");
   expect_refused("tracker.moccd.max_iterations=2.5", "tracker.moccd.max_iterations: must be an integer");
   expect_refused("tracker.filters=[cv, cv]", "tracker.filters: a model appears twice");
   const std::string path = write("tracker:\n  tracking_confirmation: 1.5\n");
@@ -197,7 +203,7 @@ TEST(EvalTrackerSettings, EverySettingReadsBackAsTheSameValue) {
   settings.config() = off_default();
   const TrackerConfig& t = settings.config();
   const auto wanted = moccd::tracker_settings(t);
-  LONGS_EQUAL(10 + 8 + 25, wanted.size());  // top-level keys but parallel_instances; ints; reals
+  LONGS_EQUAL(10 + 8 + 26, wanted.size());  // top-level keys but parallel_instances; ints; reals
   TrackerSettings again;
   for (const TrackerSetting& s : wanted) CHECK_TEXT(again.assign(s.key + "=" + s.yaml, error), error.c_str());
   const auto got = moccd::tracker_settings(again.config());
@@ -205,5 +211,5 @@ TEST(EvalTrackerSettings, EverySettingReadsBackAsTheSameValue) {
     STRCMP_EQUAL(wanted[i].key.c_str(), got[i].key.c_str());
     STRCMP_EQUAL(wanted[i].yaml.c_str(), got[i].yaml.c_str());
   }
-  LONGS_EQUAL(15, settings.changed().size());  // every key changed above, and none else
+  LONGS_EQUAL(16, settings.changed().size());  // every key changed above, and none else
 }

@@ -158,6 +158,27 @@ TEST(MoccdFit, KeepsTheWristWithinItsAnatomicalRange) {
   }
 }
 
+// sigma on a 2 % log grid: the window widths change by at most 1 %, so on clean views the fit
+// lands where the exact one does, to well under a millimetre; a step beyond 0.5 is refused.
+TEST(MoccdFit, QuantisedSigmaFitsLikeTheExactOne) {
+  Scene scene;
+  std::mt19937 rng(11);
+  const Phi start = perturbed(scene.truth, rng, 0.02, 0.05);
+  const MoccdResult& exact_result = scene.moccd.fit(scene.rig, scene.views.views, start, test_prior_cov());
+  CHECK_TRUE(exact_result.usable());
+  const Phi exact = exact_result.mean;
+  MoccdParams quantised;
+  quantised.sigma_quantum = 0.02;
+  Message error;
+  CHECK_TRUE(ok(scene.moccd.configure(quantised, scene.person, error)));
+  const MoccdResult& r = scene.moccd.fit(scene.rig, scene.views.views, start, test_prior_cov());
+  CHECK_TRUE(r.usable());
+  CHECK_TRUE(point_errors(r.mean, exact, scene.person).max() < 0.001);
+  CHECK_TRUE(point_errors(r.mean, scene.truth, scene.person).max() < 0.006);
+  quantised.sigma_quantum = 0.6;
+  CHECK_TRUE(scene.moccd.configure(quantised, scene.person, error) == Status::kInvalidArgument);
+}
+
 TEST(MoccdFit, LeavesMissingCamerasOutAndSaysSo) {
   Scene scene;
   ImageView views[3] = {scene.views.views[0], ImageView{}, scene.views.views[2]};
