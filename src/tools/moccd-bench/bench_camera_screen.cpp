@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bench_inputs.hpp"
+#include "file/fault_plan.hpp"
 #include "moccd/hal/camera_screen.hpp"
 
 namespace moccd {
@@ -37,17 +38,12 @@ void BM_CameraScreen(benchmark::State& state) {
 
   std::vector<std::uint16_t> noise_pixels[kNoiseSets][capacity::kMaxCameras];
   ImageView noise_images[kNoiseSets][capacity::kMaxCameras];
-  std::uint64_t seed = 0x9E3779B97F4A7C15ull;  // fixed: splitmix64 from a constant
+  std::uint64_t seed = 1;  // fixed; the generator of the file HAL's noise faults
   for (int s = 0; s < kNoiseSets; ++s) {
     for (int c = 0; c < cameras; ++c) {
       std::vector<std::uint16_t>& pixels = noise_pixels[s][c];
       pixels.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-      for (std::uint16_t& p : pixels) {
-        std::uint64_t z = (seed += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        p = static_cast<std::uint16_t>((z ^ (z >> 31)) & 0xFF);
-      }
+      for (std::uint16_t& p : pixels) p = static_cast<std::uint16_t>(hal::splitmix64(seed) & 0xFF);
       noise_images[s][c] = ImageView{pixels.data(), width, height, width, 255};
     }
   }
