@@ -121,8 +121,7 @@ Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour&
     if (!(tangent.norm() > 1e-9)) {
       // A stationary point of the cubic (possible only at a cusp of the control polygon): the
       // direction of the chord of its interval stands in for the tangent.
-      const int i = interval;
-      tangent = out.control_points[i + 1] - out.control_points[i];
+      tangent = out.control_points[interval + 1] - out.control_points[interval];
     }
     tangent.normalize();
     sample.normal = outward * Vec2(tangent(1), -tangent(0));

@@ -173,8 +173,15 @@ TEST(MoccdFit, QuantisedSigmaFitsLikeTheExactOne) {
   CHECK_TRUE(ok(scene.moccd.configure(quantised, scene.person, error)));
   const MoccdResult& r = scene.moccd.fit(scene.rig, scene.views.views, start, test_prior_cov());
   CHECK_TRUE(r.usable());
+  // The rounding must have changed the arithmetic (else this test would pass for a no-op), by
+  // less than a millimetre at the model's points.
+  CHECK_FALSE(r.mean == exact);
   CHECK_TRUE(point_errors(r.mean, exact, scene.person).max() < 0.001);
   CHECK_TRUE(point_errors(r.mean, scene.truth, scene.person).max() < 0.006);
+  // Back to 0, the fit is the exact one again, bit for bit.
+  quantised.sigma_quantum = 0;
+  CHECK_TRUE(ok(scene.moccd.configure(quantised, scene.person, error)));
+  CHECK_TRUE(scene.moccd.fit(scene.rig, scene.views.views, start, test_prior_cov()).mean == exact);
   quantised.sigma_quantum = 0.6;
   CHECK_TRUE(scene.moccd.configure(quantised, scene.person, error) == Status::kInvalidArgument);
 }
