@@ -2,7 +2,7 @@
 # Renders the benchmark suite with moccd-render: one folder per sequence in the shared format
 # (docs: dataset-format.md), each with a contact sheet (contact_sheet.png).
 #
-# Usage: scripts/make-benchmark.sh [--short|--validation|--occlusion] [--labels] [OUT_DIR]
+# Usage: scripts/make-benchmark.sh [--short|--validation|--occlusion|--ranking] [--labels] [OUT_DIR]
 #   (default)  the standard suite: 14 sequences x 120 image triples, into out/benchmark
 #   --short    the CI suite: 3 sequences x 30 triples, into out/benchmark-short
 #   --validation  held-out suite: the standard entries with other seeds, 14 x 80, into
@@ -10,6 +10,8 @@
 #   --occlusion  the safety-figure suite: 4 x 120 triples, a pole crossing in front of the limb
 #              (o01, o02) or the person leaving the view and coming back (o03, o04), into
 #              out/benchmark-occlusion
+#   --ranking  the ranking suite: every configuration x motion x person, 80 x 60 triples (other
+#              seeds), into out/benchmark-ranking (scripts/compare-runs.py ranks changes on it)
 #   --labels   also write label masks (labels/camN/NNNNNN.pgm)
 #   OUT_DIR    where to write instead of the default
 # A sequence already complete in OUT_DIR (its completion marker and its last frame of every
@@ -19,7 +21,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-usage() { sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
 
 suite=standard
 out=""
@@ -29,6 +31,7 @@ for arg in "$@"; do
     --short) suite=short ;;
     --validation) suite=validation ;;
     --occlusion) suite=occlusion ;;
+    --ranking) suite=ranking ;;
     --labels) extra+=(--labels) ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "make-benchmark: unknown option $arg" >&2; usage >&2; exit 2 ;;
@@ -40,6 +43,7 @@ if [ -z "$out" ]; then
   [ "$suite" = short ] && out=out/benchmark-short
   [ "$suite" = validation ] && out=out/benchmark-validation
   [ "$suite" = occlusion ] && out=out/benchmark-occlusion
+  [ "$suite" = ranking ] && out=out/benchmark-ranking
 fi
 
 renderer=${MOCCD_RENDER:-build/host/src/tools/moccd-render/moccd-render}

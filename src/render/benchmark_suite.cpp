@@ -1,5 +1,7 @@
 #include "render/benchmark_suite.hpp"
 
+#include <cstdio>
+
 namespace moccd {
 namespace render {
 namespace {
@@ -103,6 +105,39 @@ std::vector<SequenceSpec> occlusion_suite() {
   return suite;
 }
 
+std::vector<SequenceSpec> ranking_suite() {
+  const M motions[] = {M::kScrew, M::kDepth, M::kLateral, M::kPointing};
+  const C configurations[] = {C::kOutstretched, C::kFist, C::kCup, C::kWrench, C::kPointing};
+  constexpr int kLevels = 20;
+  std::vector<SequenceSpec> suite;
+  int i = 0;
+  for (int m = 0; m < 4; ++m) {
+    for (int c = 0; c < 5; ++c) {
+      for (int p = 0; p < 4; ++p) {
+        ++i;
+        // Distance level (7 cell + 5 p) mod 20, cell = 4 c + m: the four persons of a cell a
+        // quarter of the range apart, each person and each motion on all 20 levels once, each
+        // configuration on 16 distinct levels.
+        const int level = (7 * (4 * c + m) + 5 * p) % kLevels;
+        SequenceSpec s;
+        char name[64];
+        std::snprintf(name, sizeof name, "r%02d_%s_%s_p%d", i, motion_name(motions[m]),
+                      configuration_name(configurations[c]), p + 1);
+        s.name = name;
+        s.motion = motions[m];
+        s.configuration = configurations[c];
+        s.person = p;
+        s.distance = 0.85 + 0.90 * level / (kLevels - 1);
+        s.frames = 60;
+        s.fps = 15;
+        s.seed = 4000 + static_cast<std::uint64_t>(i);
+        suite.push_back(s);
+      }
+    }
+  }
+  return suite;
+}
+
 bool suite_by_name(const std::string& name, std::vector<SequenceSpec>* suite) {
   if (name == "standard") {
     *suite = standard_suite();
@@ -112,6 +147,8 @@ bool suite_by_name(const std::string& name, std::vector<SequenceSpec>* suite) {
     *suite = validation_suite();
   } else if (name == "occlusion") {
     *suite = occlusion_suite();
+  } else if (name == "ranking") {
+    *suite = ranking_suite();
   } else {
     return false;
   }

@@ -1,6 +1,7 @@
 // The standard benchmark suite: 14 sequences mirroring the paper's set (all five hand
 // configurations, all four motions, four persons, mean distances 0.85 m to 1.75 m, at least 100
-// image triples each), and a short suite of 3 of them with 30 frames for CI.
+// image triples each), a short suite of 3 of them with 30 frames for CI, and the held-out
+// suites below.
 #pragma once
 
 #include <string>
@@ -23,8 +24,15 @@ std::vector<SequenceSpec> validation_suite();
 // moves out of the view and back (SequenceSpec::leave_view), named o01 to o04.
 std::vector<SequenceSpec> occlusion_suite();
 
-// The suite called `name` ("standard", "short", "validation" or "occlusion"); false for any
-// other name.
+// The ranking suite, for telling accuracy changes apart: every configuration x motion x person
+// (80 entries, motion slowest, person fastest) with 60 frames each, seeds 4001 to 4080 (disjoint
+// from the other suites'), distances on 20 levels over the standard suite's 0.85-1.75 m, spread
+// so that every person and every motion meets every level once. Named r01_screw_outstretched_p1
+// to r80_pointing_pointing_p4.
+std::vector<SequenceSpec> ranking_suite();
+
+// The suite called `name` ("standard", "short", "validation", "occlusion" or "ranking"); false
+// for any other name.
 bool suite_by_name(const std::string& name, std::vector<SequenceSpec>* suite);
 
 }  // namespace render

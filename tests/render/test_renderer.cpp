@@ -11,7 +11,9 @@
 #include <fstream>
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "file/file_capture.hpp"
@@ -500,4 +502,72 @@ TEST(Renderer, OcclusionSuiteHasBothKinds) {
   }
   LONGS_EQUAL(2, occluded);
   LONGS_EQUAL(2, leaving);
+}
+
+// The ranking suite has every configuration x motion x person once, under its own seeds (none
+// shared with another suite, so its scenes are held out), at distances over the standard suite's
+// range that every person and every motion meets at every one of the 20 levels.
+TEST(Renderer, RankingSuiteHasEveryCombinationOnceOnItsOwnSeeds) {
+  std::vector<SequenceSpec> ranking;
+  CHECK_TRUE(suite_by_name("ranking", &ranking));
+  LONGS_EQUAL(80, ranking.size());
+  std::set<std::uint64_t> other_seeds;
+  for (const char* name : {"standard", "short", "validation", "occlusion"}) {
+    std::vector<SequenceSpec> suite;
+    CHECK_TRUE(suite_by_name(name, &suite));
+    for (const SequenceSpec& s : suite) other_seeds.insert(s.seed);
+  }
+  std::set<std::tuple<int, int, int>> combinations;
+  std::set<std::uint64_t> seeds;
+  std::set<std::string> names;
+  std::vector<std::set<long>> levels_of_person(4), levels_of_motion(4);
+  for (std::size_t i = 0; i < ranking.size(); ++i) {
+    const SequenceSpec& s = ranking[i];
+    char expected[64];
+    std::snprintf(expected, sizeof expected, "r%02d_%s_%s_p%d", static_cast<int>(i + 1),
+                  moccd::render::motion_name(s.motion), moccd::render::configuration_name(s.configuration),
+                  s.person + 1);
+    STRCMP_EQUAL(expected, s.name.c_str());
+    combinations.insert({static_cast<int>(s.motion), static_cast<int>(s.configuration), s.person});
+    CHECK_TEXT(other_seeds.count(s.seed) == 0, s.name.c_str());
+    seeds.insert(s.seed);
+    names.insert(s.name);
+    LONGS_EQUAL(60, s.frames);
+    DOUBLES_EQUAL(15, s.fps, 0);
+    CHECK_TRUE(!s.occluder && !s.leave_view);
+    CHECK_TEXT(s.distance >= 0.85 - 1e-12 && s.distance <= 1.75 + 1e-12, s.name.c_str());
+    const long level = std::lround((s.distance - 0.85) / 0.90 * 19);
+    DOUBLES_EQUAL(0.85 + 0.90 * static_cast<double>(level) / 19, s.distance, 1e-12);
+    levels_of_person[static_cast<std::size_t>(s.person)].insert(level);
+    levels_of_motion[static_cast<std::size_t>(s.motion)].insert(level);
+  }
+  LONGS_EQUAL(80, combinations.size());
+  LONGS_EQUAL(80, seeds.size());
+  LONGS_EQUAL(80, names.size());
+  for (int k = 0; k < 4; ++k) {
+    LONGS_EQUAL(20, levels_of_person[static_cast<std::size_t>(k)].size());
+    LONGS_EQUAL(20, levels_of_motion[static_cast<std::size_t>(k)].size());
+  }
+}
+
+// The suites others have measured on keep their scenes: their seeds and lengths are fixed.
+TEST(Renderer, TheMeasuredSuitesKeepTheirSeedsAndLengths) {
+  struct Pinned {
+    const char* suite;
+    std::size_t size;
+    std::uint64_t first_seed;
+    int frames;
+  };
+  for (const Pinned& p : {Pinned{"standard", 14, 1001, 120}, Pinned{"validation", 14, 2001, 80},
+                          Pinned{"occlusion", 4, 3001, 120}}) {
+    std::vector<SequenceSpec> suite;
+    CHECK_TRUE(suite_by_name(p.suite, &suite));
+    LONGS_EQUAL_TEXT(p.size, suite.size(), p.suite);
+    for (std::size_t i = 0; i < suite.size(); ++i) {
+      LONGS_EQUAL_TEXT(p.first_seed + i, suite[i].seed, suite[i].name.c_str());
+      LONGS_EQUAL_TEXT(p.frames, suite[i].frames, suite[i].name.c_str());
+    }
+  }
+  std::vector<SequenceSpec> suite;
+  CHECK_FALSE(suite_by_name("rank", &suite));
 }

@@ -15,4 +15,7 @@ endif()
 if(MOCCD_BUILD_TESTS)
   add_test(NAME moccd_eval.end_to_end
            COMMAND ${PROJECT_SOURCE_DIR}/tests/eval_tool/end_to_end.sh $<TARGET_FILE:moccd-eval>)
+  # scripts/compare-runs.py on reports of known differences and on two runs of this tool.
+  add_test(NAME moccd_eval.compare_runs
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/eval_tool/compare_runs.sh $<TARGET_FILE:moccd-eval>)
 endif()

@@ -17,8 +17,8 @@ using moccd::render::SequenceSpec;
 
 void usage() {
   std::fprintf(stderr,
-      "usage: moccd-render --out DIR [--suite standard|short|validation|occlusion --sequence NAME] [options]\n"
-      "       moccd-render --list [--suite standard|short|validation|occlusion]\n"
+      "usage: moccd-render --out DIR [--suite standard|short|validation|occlusion|ranking --sequence NAME] [options]\n"
+      "       moccd-render --list [--suite standard|short|validation|occlusion|ranking]\n"
       "Renders one sequence into DIR: a suite entry (--suite, --sequence) or a custom one.\n"
       "  --configuration C   outstretched | fist | cup | wrench | pointing   (default fist)\n"
       "  --motion M          screw | depth | lateral | pointing              (default screw)\n"
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   }
   std::vector<SequenceSpec> suite;
   if (!moccd::render::suite_by_name(suite_name, &suite)) {
-    std::fprintf(stderr, "moccd-render: unknown suite '%s' (standard, short, validation, occlusion)\n", suite_name.c_str());
+    std::fprintf(stderr, "moccd-render: unknown suite '%s' (standard, short, validation, occlusion, ranking)\n", suite_name.c_str());
     return 2;
   }
   if (list) {
