@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """Paired comparison of moccd-eval runs on the same sequences (docs/moccd.md, "Ranking changes").
 
-Usage: scripts/compare-runs.py [options] A.json B.json [C.json ...]
+Usage: scripts/compare-runs.py [options] A.json [B.json ...]
 
 Every report is a `moccd-eval --json` file; the first (A) is the reference, each further one is
-compared against it. Per run: the recognition rate (share of (sequence, point) pairs whose mean
-error is under 12 cm, docs/results.md). For each run against A: the difference of the rates with a
+compared against it (A alone: its figures only). Per run: the recognition rate (share of (sequence, point) pairs whose mean
+error is under 12 cm, docs/results.md) with its 95 % bootstrap interval. For each run against A: the difference of the rates with a
 95 % paired bootstrap interval (the sequences resampled with replacement, the same resamples for
 every run and figure, fixed seed), the same per point, and the sequences whose pairs changed bucket
 (those that crossed the 12 cm line marked; --all-changes also lists the other bucket changes), and
@@ -185,8 +185,8 @@ def main(argv):
         else:
             args.append(a)
         i += 1
-    if len(args) < 2:
-        raise BadInput("need at least two reports (A.json B.json ...); see --help")
+    if not args:
+        raise BadInput("need a report (A.json [B.json ...]); see --help")
 
     runs = []
     for path in args:
@@ -205,6 +205,8 @@ def main(argv):
     rng = random.Random(seed)
     resamples = [[rng.randrange(n) for _ in range(n)] for _ in range(resamples_n)]
     with_trace = all(r["trace"] is not None for r in runs)
+    three = [3] * n
+    one = [1] * n
 
     def sufficient(r, points=POINTS):
         return [sum(r["seq"][s]["sufficient"][p] for p in points) for s in names]
@@ -214,11 +216,13 @@ def main(argv):
 
     print("%d sequences, %d pairs; 95 %% intervals from %d paired bootstrap resamples of the sequences (seed %d)"
           % (n, 3 * n, resamples_n, seed))
+    zeros = [0] * n
     for k, r in enumerate(runs):
         rep = r["report"]
         good = sum(sufficient(r))
-        line = "%s %s: recognition %.1f %% (%d of %d pairs)" % ("A" if k == 0 else "%c" % (ord("A") + k), r["path"],
-                                                                100.0 * good / (3 * n), good, 3 * n)
+        rlo, rhi = interval(zeros, sufficient(r), three, resamples)  # the rate itself, resampled
+        line = "%s %s: recognition %.1f %% [%.1f, %.1f] (%d of %d pairs)" % (
+            "A" if k == 0 else "%c" % (ord("A") + k), r["path"], 100.0 * good / (3 * n), 100 * rlo, 100 * rhi, good, 3 * n)
         settings = rep.get("tracker_settings") or {}
         extra = ["filters %s" % ",".join(rep.get("filters", []))] if "filters" in rep else []
         if "cameras" in rep:
@@ -233,8 +237,6 @@ def main(argv):
                      sum(trace_counts(r, "goodvalid")), sum(trace_counts(r, "lost"))))
 
     a = runs[0]
-    three = [3] * n
-    one = [1] * n
     summary = []
     for k, b in enumerate(runs[1:], start=1):
         label = "%c" % (ord("A") + k)
@@ -291,6 +293,8 @@ def main(argv):
             print("    (%d other bucket changes within one side of 12 cm; --all-changes lists them)" % other)
         summary.append(row)
 
+    if not summary:
+        return 0
     print("\n| run | recognition | difference to A [95 %% interval] | sequences up / down (sign test p) |%s" %
           (" badvalid change [95 %] | within 12 cm change [95 %] |" if with_trace else ""))
     print("|---|---|---|---|%s" % ("---|---|" if with_trace else ""))

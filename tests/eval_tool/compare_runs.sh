@@ -54,7 +54,7 @@ run() {  # run OUT args...: compare-runs.py, output in $work/OUT
 # 1. Known figures.
 run same.txt --no-trace "$work/a.json" "$work/b.json" || fail "A against an identical B"
 grep -q "^10 sequences, 30 pairs" "$work/same.txt" || fail "sequence and pair count"
-grep -q "recognition 100.0 % (30 of 30 pairs)" "$work/same.txt" || fail "A's rate"
+grep -q "recognition 100.0 % \[100.0, 100.0\] (30 of 30 pairs)" "$work/same.txt" || fail "A's rate"
 grep -q "recognition 0.0 points \[0.0, 0.0\] (no difference shown)" "$work/same.txt" || fail "identical runs: zero"
 grep -q "sign test p = 1.000" "$work/same.txt" || fail "identical runs: sign test"
 run worse.txt "$work/a.json" "$work/c.json" "$work/d.json" || fail "A against C and D"
@@ -75,6 +75,9 @@ grep -q "| $work/c.json | 66.7 % | -33.3 \[-33.3, -33.3\] | 0 / 10 (0.002) |" "$
 ! grep -q "badvalid change" "$work/worse.txt" || fail "D has no trace: no trace columns in the summary"
 run worse2.txt "$work/a.json" "$work/c.json" "$work/d.json"
 cmp -s "$work/worse.txt" "$work/worse2.txt" || fail "two runs print different figures (the seed is fixed)"
+run alone.txt "$work/d.json" || fail "one report alone"
+grep -q "recognition 90.0 % \[70.0, 100.0\] (27 of 30 pairs)" "$work/alone.txt" || fail "one report: its rate and interval"
+! grep -q "^|" "$work/alone.txt" || fail "one report: no comparison table"
 run seed.txt --seed 7 --resamples 500 "$work/a.json" "$work/d.json" || fail "--seed --resamples"
 grep -q "500 paired bootstrap resamples of the sequences (seed 7)" "$work/seed.txt" || fail "seed and resamples named"
 
@@ -88,7 +91,7 @@ import json, sys
 text = open(sys.argv[3]).read()
 for path in sys.argv[1:3]:
     r = json.load(open(path))
-    assert "%s: recognition %.1f %%" % (path, 100 * r["recognition_rate"]) in text, path
+    assert "%s: recognition %.1f %% [" % (path, 100 * r["recognition_rate"]) in text, path
 assert "trace %s: 5 scored frames" % sys.argv[1].replace(".json", ".csv") in text, "frame 3 has no ground truth"
 assert "filters cv;" in text, "B's settings named"
 PY
@@ -101,7 +104,7 @@ expect_error() {  # expected-text args...
   [ "$code" -eq 2 ] || fail "'$*' exited with $code, not 2"
   grep -qF -- "$expected" "$work/e.err" || { fail "'$*': message lacks '$expected'"; cat "$work/e.err"; }
 }
-expect_error "need at least two reports" "$work/a.json"
+expect_error "need a report"
 expect_error "$work/none.json: cannot read" "$work/a.json" "$work/none.json"
 echo '{"sequences": [' > "$work/cut.json"
 expect_error "$work/cut.json: not JSON" "$work/a.json" "$work/cut.json"
