@@ -7,7 +7,9 @@ target_compile_options(moccd_build_flags INTERFACE
 if(MOCCD_SANITIZE)
   # -O1 as the sanitizers' documentation advises: at -O0 Eigen's expression templates run tens of
   # times slower (a tracker frame took about a second), which made the sanitizer run the longest
-  # part of CI. The checks are the same; asserts stay on (Debug: no NDEBUG).
+  # part of CI. The checks are the same; asserts stay on (Debug: no NDEBUG). The host-debug preset
+  # compiles with clang (CMakePresets.json): with the sanitizers it compiles this code base in about
+  # half GCC's CPU time (Eigen's templates), while the host and cross builds stay on GCC.
   target_compile_options(moccd_build_flags INTERFACE -O1
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(moccd_build_flags INTERFACE -fsanitize=address,undefined)

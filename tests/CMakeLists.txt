@@ -5,6 +5,13 @@ target_link_libraries(moccd_test_support PUBLIC CppUTest::CppUTestExt CppUTest::
                       PRIVATE moccd_build_flags)
 target_include_directories(moccd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_precompile_headers(moccd_test_support PRIVATE ${MOCCD_PCH_HEADERS})
+# Under clang's AddressSanitizer (preset host-debug) CppUTest turns its per-test leak detection off
+# itself, its operator new would clash with the runtime's, and says so in a #warning (an error
+# here). Said off explicitly; LeakSanitizer checks every test process at its exit instead, and the
+# host preset keeps CppUTest's per-test detection.
+if(MOCCD_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  target_compile_definitions(moccd_test_support PUBLIC CPPUTEST_MEM_LEAK_DETECTION_DISABLED)
+endif()
 # Builds whose tests run many times slower than the optimised host build (the sanitizers; an
 # emulator running cross-built tests) run the shorter loops of support/test_length.hpp.
 if(MOCCD_SANITIZE OR CMAKE_CROSSCOMPILING_EMULATOR)
