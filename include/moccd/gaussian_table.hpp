@@ -44,6 +44,12 @@ class GaussianTable {
       *density = 0;
       return;
     }
+    lookup_in_range(u, cdf, density);
+  }
+
+  // lookup() for -kRange < u < kRange, which the caller has made sure of (the MOCCD's window
+  // weights check it once per window instead of for every pixel).
+  void lookup_in_range(Real u, Real* cdf, Real* density) const {
     const Real x = (u + kRange) * kStepsPerUnit;
     const int i = static_cast<int>(x);
     const Real f = x - i;
@@ -56,10 +62,18 @@ class GaussianTable {
   Real bell(Real u) const {
     Real cdf, density;
     lookup(u, &cdf, &density);
-    return density * 2.50662827463100050242;  // sqrt(2 pi)
+    return density * kSqrtTwoPi;
+  }
+
+  // bell() for -kRange < u < kRange.
+  Real bell_in_range(Real u) const {
+    Real cdf, density;
+    lookup_in_range(u, &cdf, &density);
+    return density * kSqrtTwoPi;
   }
 
  private:
+  static constexpr Real kSqrtTwoPi = 2.50662827463100050242;
   // Point i with the differences to point i + 1, computed once here (the same subtraction the
   // interpolation would do at every lookup), side by side so that a lookup reads one cache line.
   // The last point's differences are 0: the largest double below kRange (8 - 2^-50) gives

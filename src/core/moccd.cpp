@@ -267,43 +267,67 @@ void Moccd::compute_window_weights(Real sigma, int h, WindowWeights& out) const 
   PixelReal* density = out.density + kMaxHalfWindow;
   PixelReal* w_out = out.w_out + kMaxHalfWindow;
   PixelReal* w_in = out.w_in + kMaxHalfWindow;
-  // Pixel j's weights; outer and inner say whether it may count for that side at all, which is
-  // known per half of the window, so the loops below test it once rather than for every pixel.
-  // The parameters in locals: the stores below could alias params_ for the compiler, which would
-  // then load them again for every pixel.
   const Real step = params_.pixel_step;
   const Real one_minus_gamma1 = 1 - gamma1;
+  // u = d / sigma (d = j step, as below) grows with j and is odd in j (d and the product round the
+  // same for -j as for j), so the pixels inside the table's range, -kRange < u < kRange, are
+  // j = -inside..inside; a first guess from the real quotient, moved to that exact boundary.
+  constexpr Real kRange = GaussianTable::kRange;
+  const auto u_inside = [&](int j) { return (j * step) * inv_sigma < kRange; };
+  int inside = static_cast<int>(std::min<Real>(h, kRange * sigma / step));
+  while (inside < h && u_inside(inside + 1)) ++inside;
+  while (inside > 0 && !u_inside(inside)) --inside;
+  // Likewise |d / sigma_hat| is largest at j = +-h: when that is inside the range, so are all.
+  const bool bell_in_range = (h * step) * inv_sigma_hat < kRange;
+  // The distance weight of pixel j, 0 or below where it does not count.
+  const auto distance_weight = [&](Real d) {
+    const Real u = d * inv_sigma_hat;
+    return (bell_in_range ? table.bell_in_range(u) : table.bell(u)) - cut;
+  };
+  // Pixel j inside the table's range; outer and inner say whether it may count for that side at
+  // all, which is known per half of the window, so the loops below test it once rather than for
+  // every pixel. The parameters in locals: the stores below could alias params_ for the
+  // compiler, which would then load them again for every pixel.
   const auto weigh = [&](int j, bool outer, bool inner) {
     const Real d = j * step;
     Real a, a_density;
-    table.lookup(d * inv_sigma, &a, &a_density);
+    table.lookup_in_range(d * inv_sigma, &a, &a_density);
     assignment[j] = static_cast<PixelReal>(a);
     density[j] = static_cast<PixelReal>(a_density);
     w_out[j] = w_in[j] = 0;
-    const Real distance_weight = table.bell(d * inv_sigma_hat) - cut;
-    if (distance_weight <= 0) return;
+    const Real weight = distance_weight(d);
+    if (weight <= 0) return;
     if (outer) {
-      w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1, one_minus_gamma1) * distance_weight);
+      w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1, one_minus_gamma1) * weight);
     }
     if (inner) {
-      w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1, one_minus_gamma1) * distance_weight);
+      w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1, one_minus_gamma1) * weight);
     }
   };
+  // Pixel j beyond the table's range, on the side `a` says (0 inner, 1 outer): density 0, and
+  // side_weight is exactly 1 on that side ((1 - gamma1) / (1 - gamma1), with gamma1 < 1) and 0 on
+  // the other (0 <= gamma1), so the side's weight is the distance weight times 1.
+  const auto weigh_tail = [&](int j, Real a, PixelReal* w_side) {
+    assignment[j] = static_cast<PixelReal>(a);
+    density[j] = 0;
+    w_out[j] = w_in[j] = 0;
+    const Real weight = distance_weight(j * step);
+    if (weight > 0) w_side[j] = static_cast<PixelReal>(weight);
+  };
+  for (int j = -h; j < -inside; ++j) weigh_tail(j, 0, w_in);
   if (two_sided) {
-    for (int j = -h; j <= h; ++j) weigh(j, true, true);
+    for (int j = -inside; j <= inside; ++j) weigh(j, true, true);
   } else {
-    for (int j = -h; j < 0; ++j) weigh(j, false, true);
+    for (int j = -inside; j < 0; ++j) weigh(j, false, true);
     weigh(0, false, false);
-    for (int j = 1; j <= h; ++j) weigh(j, true, false);
+    for (int j = 1; j <= inside; ++j) weigh(j, true, false);
   }
-  // Where the density is 0 (|d| >= GaussianTable::kRange sigma) a pixel adds exactly 0 to the
-  // normal sums, so accumulate leaves such pixels at the ends of the window out unless it wants
-  // the cost; found here once per window rather than for every sample point that uses it.
-  int first = -h, last = h;
-  while (first <= 0 && density[first] == 0) ++first;
-  while (last >= 0 && density[last] == 0) --last;
-  out.first_slope = first;
-  out.last_slope = last;
+  for (int j = inside + 1; j <= h; ++j) weigh_tail(j, 1, w_out);
+  // Where the density is 0 a pixel adds exactly 0 to the normal sums, so accumulate leaves such
+  // pixels at the ends of the window out unless it wants the cost. Inside the range the density
+  // is never 0 (the table's smallest, at |u| = kRange, is about 5e-15).
+  out.first_slope = -inside;
+  out.last_slope = inside;
 }
 
 // Hanek's local statistics: for each sample point, weighted moments of the pixels confidently on

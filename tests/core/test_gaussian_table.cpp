@@ -89,3 +89,28 @@ TEST(GaussianTable, InterpolatesExactlyAsBetweenItsTwoPoints) {
   CHECK_TRUE(checked > 17000);
   std::feclearexcept(FE_UNDERFLOW);
 }
+
+// The MOCCD's window weights check the range once per window and then call the *_in_range
+// versions: inside the range they must give lookup()'s and bell()'s bits, and a density above 0
+// (the window weights take the pixels inside the range as those whose density is not 0).
+TEST(GaussianTable, TheInRangeVersionsGiveTheSameBitsAndADensityAboveZero) {
+  const GaussianTable& table = gaussian_table();
+  const double lowest = std::nextafter(-GaussianTable::kRange, 0.0);
+  const double highest = std::nextafter(GaussianTable::kRange, 0.0);
+  int checked = 0;
+  const auto check = [&](double u) {
+    double cdf, density, cdf_in, density_in;
+    table.lookup(u, &cdf, &density);
+    table.lookup_in_range(u, &cdf_in, &density_in);
+    DOUBLES_EQUAL(cdf, cdf_in, 0);
+    DOUBLES_EQUAL(density, density_in, 0);
+    DOUBLES_EQUAL(table.bell(u), table.bell_in_range(u), 0);
+    CHECK_TRUE(density_in > 0);
+    ++checked;
+  };
+  check(lowest);
+  check(highest);
+  for (double u = -7.9999; u < GaussianTable::kRange; u += 0.000917) check(u);
+  CHECK_TRUE(checked > 17000);
+  std::feclearexcept(FE_UNDERFLOW);
+}
