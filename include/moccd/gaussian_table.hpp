@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 
 #include "moccd/types.hpp"
 
@@ -51,8 +52,10 @@ class GaussianTable {
   // weights check it once per window instead of for every pixel).
   void lookup_in_range(Real u, Real* cdf, Real* density) const {
     const Real x = (u + kRange) * kStepsPerUnit;
-    const int i = static_cast<int>(x);
-    const Real f = x - i;
+    // The index in the width of a pointer, which indexes the table without a sign extension; the
+    // same value as an int (0 <= x <= 2 kRange kStepsPerUnit).
+    const std::ptrdiff_t i = static_cast<std::ptrdiff_t>(x);
+    const Real f = x - static_cast<Real>(i);
     const Entry& e = entries_[i];
     *cdf = e.cdf + f * e.cdf_step;
     *density = e.density + f * e.density_step;
