@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "moccd/angles.hpp"
 #include "moccd/gaussian_table.hpp"
@@ -277,52 +278,59 @@ void Moccd::compute_window_weights(Real sigma, int h, WindowWeights& out) const 
   int inside = static_cast<int>(std::min<Real>(h, kRange * sigma / step));
   while (inside < h && u_inside(inside + 1)) ++inside;
   while (inside > 0 && !u_inside(inside)) --inside;
-  // Likewise |d / sigma_hat| is largest at j = +-h: when that is inside the range, so are all.
+  // Likewise |d / sigma_hat| is largest at j = +-h: when that is inside the range, so are all,
+  // and the loops below are those of weigh_window(std::false_type) without any check.
   const bool bell_in_range = (h * step) * inv_sigma_hat < kRange;
-  // The distance weight of pixel j, 0 or below where it does not count.
-  const auto distance_weight = [&](Real d) {
-    const Real u = d * inv_sigma_hat;
-    return (bell_in_range ? table.bell_in_range(u) : table.bell(u)) - cut;
-  };
-  // Pixel j inside the table's range; outer and inner say whether it may count for that side at
-  // all, which is known per half of the window, so the loops below test it once rather than for
-  // every pixel. The parameters in locals: the stores below could alias params_ for the
-  // compiler, which would then load them again for every pixel.
-  const auto weigh = [&](int j, bool outer, bool inner) {
-    const Real d = j * step;
-    Real a, a_density;
-    table.lookup_in_range(d * inv_sigma, &a, &a_density);
-    assignment[j] = static_cast<PixelReal>(a);
-    density[j] = static_cast<PixelReal>(a_density);
-    w_out[j] = w_in[j] = 0;
-    const Real weight = distance_weight(d);
-    if (weight <= 0) return;
-    if (outer) {
-      w_out[j] = static_cast<PixelReal>(side_weight(a, gamma1, one_minus_gamma1) * weight);
+  const auto weigh_window = [&](auto bell_checked) {
+    // The distance weight of a pixel at d, 0 or below where it does not count.
+    const auto distance_weight = [&](Real d) {
+      const Real u = d * inv_sigma_hat;
+      return (bell_checked ? table.bell(u) : table.bell_in_range(u)) - cut;
+    };
+    // Pixel j inside the table's range; outer and inner say whether it may count for that side
+    // at all, which is known per half of the window, so the loops below test it once rather than
+    // for every pixel. The parameters in locals: the stores below could alias params_ for the
+    // compiler, which would then load them again for every pixel.
+    const auto weigh = [&](int j, bool outer, bool inner) {
+      const Real d = j * step;
+      Real a, a_density;
+      table.lookup_in_range(d * inv_sigma, &a, &a_density);
+      assignment[j] = static_cast<PixelReal>(a);
+      density[j] = static_cast<PixelReal>(a_density);
+      const Real weight = distance_weight(d);
+      const bool counts = weight > 0;
+      w_out[j] = outer && counts
+                     ? static_cast<PixelReal>(side_weight(a, gamma1, one_minus_gamma1) * weight)
+                     : 0;
+      w_in[j] = inner && counts
+                    ? static_cast<PixelReal>(side_weight(1 - a, gamma1, one_minus_gamma1) * weight)
+                    : 0;
+    };
+    // Pixel j beyond the table's range, on the side `a` says (0 inner, 1 outer): density 0, and
+    // side_weight is exactly 1 on that side ((1 - gamma1) / (1 - gamma1), with gamma1 < 1) and 0
+    // on the other (0 <= gamma1), so the side's weight is the distance weight times 1.
+    const auto weigh_tail = [&](int j, Real a, PixelReal* w_side, PixelReal* w_other) {
+      assignment[j] = static_cast<PixelReal>(a);
+      density[j] = 0;
+      const Real weight = distance_weight(j * step);
+      w_side[j] = weight > 0 ? static_cast<PixelReal>(weight) : 0;
+      w_other[j] = 0;
+    };
+    for (int j = -h; j < -inside; ++j) weigh_tail(j, 0, w_in, w_out);
+    if (two_sided) {
+      for (int j = -inside; j <= inside; ++j) weigh(j, true, true);
+    } else {
+      for (int j = -inside; j < 0; ++j) weigh(j, false, true);
+      weigh(0, false, false);
+      for (int j = 1; j <= inside; ++j) weigh(j, true, false);
     }
-    if (inner) {
-      w_in[j] = static_cast<PixelReal>(side_weight(1 - a, gamma1, one_minus_gamma1) * weight);
-    }
+    for (int j = inside + 1; j <= h; ++j) weigh_tail(j, 1, w_out, w_in);
   };
-  // Pixel j beyond the table's range, on the side `a` says (0 inner, 1 outer): density 0, and
-  // side_weight is exactly 1 on that side ((1 - gamma1) / (1 - gamma1), with gamma1 < 1) and 0 on
-  // the other (0 <= gamma1), so the side's weight is the distance weight times 1.
-  const auto weigh_tail = [&](int j, Real a, PixelReal* w_side) {
-    assignment[j] = static_cast<PixelReal>(a);
-    density[j] = 0;
-    w_out[j] = w_in[j] = 0;
-    const Real weight = distance_weight(j * step);
-    if (weight > 0) w_side[j] = static_cast<PixelReal>(weight);
-  };
-  for (int j = -h; j < -inside; ++j) weigh_tail(j, 0, w_in);
-  if (two_sided) {
-    for (int j = -inside; j <= inside; ++j) weigh(j, true, true);
+  if (bell_in_range) {
+    weigh_window(std::false_type{});
   } else {
-    for (int j = -inside; j < 0; ++j) weigh(j, false, true);
-    weigh(0, false, false);
-    for (int j = 1; j <= inside; ++j) weigh(j, true, false);
+    weigh_window(std::true_type{});
   }
-  for (int j = inside + 1; j <= h; ++j) weigh_tail(j, 1, w_out);
   // Where the density is 0 a pixel adds exactly 0 to the normal sums, so accumulate leaves such
   // pixels at the ends of the window out unless it wants the cost. Inside the range the density
   // is never 0 (the table's smallest, at |u| = kRange, is about 5e-15).
