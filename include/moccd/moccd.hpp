@@ -164,6 +164,9 @@ class alignas(64) Moccd {
     // Every pixel whose density is not 0 lies in j = first_slope..last_slope.
     int first_slope = 0, last_slope = 0;
   };
+  // The distance of pixel j from its sample point along the normal, j pixel_step, at
+  // kMaxHalfWindow + j: computed once by configure() for the pixel loops (the same product).
+  Real pixel_offset_[capacity::kMaxPixelsPerNormal] = {};
   // Most sample points of a fit share a sigma (over half of them sit at the clamp min_sigma_px once
   // the covariance has contracted), so each distinct sigma is computed once: entries 0 and 1 are
   // those of min_sigma_px and max_sigma_px, computed by configure(); the others belong to the

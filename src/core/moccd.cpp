@@ -48,23 +48,22 @@ bool sample_bilinear(const ImageView& image, Real x, Real y, Real inv_max, float
   return true;
 }
 
-// Samples count pixels of a normal through (px, py) along (nx, ny), at offsets (first + i) step,
+// Samples count pixels of a normal through (px, py) along (nx, ny), at distances along[first + i],
 // every one of which lies where bilinear() reads inside the image ([0, width - 1) x
 // [0, height - 1), and the image small enough for int offsets): out[i] is the normalised grey
 // value, kSaturatedPixel where it is at or above saturation. Returns the number clipped. Three
 // passes, so that the compiler vectorises the first and the last (SSE2, NEON) while every pixel
 // gets the operations of bilinear() in its order: positions, the four pixels around each (a
 // gather, which stays scalar: two loads of two pixels), the interpolation.
-int sample_inside(const ImageView& image, Real px, Real py, Real nx, Real ny, Real step, int first,
-                  int count, PixelReal inv_max, float saturation, float* out) {
+int sample_inside(const ImageView& image, Real px, Real py, Real nx, Real ny, const Real* along,
+                  int first, int count, PixelReal inv_max, float saturation, float* out) {
   constexpr int kMax = capacity::kMaxPixelsPerNormal;
   const int stride = image.stride;
   std::int32_t offset_of[kMax];
   PixelReal fx[kMax], fy[kMax];
   for (int i = 0; i < count; ++i) {
-    const Real offset = (first + i) * step;
-    const Real x = px + offset * nx;
-    const Real y = py + offset * ny;
+    const Real x = px + along[first + i] * nx;
+    const Real y = py + along[first + i] * ny;
     const int x0 = static_cast<int>(x);
     const int y0 = static_cast<int>(y);
     fx[i] = static_cast<PixelReal>(x - x0);
@@ -157,6 +156,9 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
   window_reach_ = std::sqrt(2 * params.gamma2);
   distance_cut_ = std::exp(-params.gamma2);
   log_sigma_step_ = params.sigma_quantum > 0 ? std::log1p(params.sigma_quantum) : 0;
+  for (int j = -kMaxHalfWindow; j <= kMaxHalfWindow; ++j) {
+    pixel_offset_[kMaxHalfWindow + j] = j * params.pixel_step;
+  }
   const Real scale = params.smoothing_samples;
   smoothing_reach_ = std::min(capacity::kMaxSamplePoints - 1,
                               scale > 0 ? static_cast<int>(std::ceil(3 * scale)) : 0);
@@ -213,8 +215,8 @@ bool Moccd::sample_normals(int camera, const ImageView& image, const PhiCov& cov
     const Real first = j * step, last = h * step;
     if (int_offsets && inside_for_bilinear(image, px + first * nx, py + first * ny) &&
         inside_for_bilinear(image, px + last * nx, py + last * ny)) {
-      saturated_here += sample_inside(image, px, py, nx, ny, step, j, h - j + 1, pixel_inv_max,
-                                      saturation, profile + j + h);
+      saturated_here += sample_inside(image, px, py, nx, ny, pixel_offset_ + kMaxHalfWindow, j,
+                                      h - j + 1, pixel_inv_max, saturation, profile + j + h);
     } else {
       for (; j <= h; ++j) {
         const Real offset = j * step;
@@ -269,6 +271,7 @@ void Moccd::compute_window_weights(Real sigma, int h, WindowWeights& out) const 
   PixelReal* w_out = out.w_out + kMaxHalfWindow;
   PixelReal* w_in = out.w_in + kMaxHalfWindow;
   const Real step = params_.pixel_step;
+  const Real* offset = pixel_offset_ + kMaxHalfWindow;  // d = offset[j] = j step
   const Real one_minus_gamma1 = 1 - gamma1;
   // u = d / sigma (d = j step, as below) grows with j and is odd in j (d and the product round the
   // same for -j as for j), so the pixels inside the table's range, -kRange < u < kRange, are
@@ -292,7 +295,7 @@ void Moccd::compute_window_weights(Real sigma, int h, WindowWeights& out) const 
     // for every pixel. The parameters in locals: the stores below could alias params_ for the
     // compiler, which would then load them again for every pixel.
     const auto weigh = [&](int j, bool outer, bool inner) {
-      const Real d = j * step;
+      const Real d = offset[j];
       Real a, a_density;
       table.lookup_in_range(d * inv_sigma, &a, &a_density);
       assignment[j] = static_cast<PixelReal>(a);
@@ -312,7 +315,7 @@ void Moccd::compute_window_weights(Real sigma, int h, WindowWeights& out) const 
     const auto weigh_tail = [&](int j, Real a, PixelReal* w_side, PixelReal* w_other) {
       assignment[j] = static_cast<PixelReal>(a);
       density[j] = 0;
-      const Real weight = distance_weight(j * step);
+      const Real weight = distance_weight(offset[j]);
       w_side[j] = weight > 0 ? static_cast<PixelReal>(weight) : 0;
       w_other[j] = 0;
     };
