@@ -552,6 +552,10 @@ TEST(DaemonPipeline, AStuckTrackingThreadIsReportedLostAndWithholdsTheWatchdog) 
   fx.controller.drain();
   const bool stall_reported_while_stuck = fx.controller.stall_seen;
   const std::uint64_t results_while_stuck = fx.controller.results;
+  // Counted before the release: a tracker slowed by a loaded machine (qemu, sanitizers) may take
+  // longer than the stall timeout for a frame afterwards, and that alert would be right.
+  const std::uint64_t stalls_while_stuck = fx.controller.stalled - stalled_before;
+  const std::uint64_t stuck_ms = (monotonic_ns() - blocked_ns) / 1000000;
   hook.released.store(true);
 
   service.join();
@@ -568,9 +572,11 @@ TEST(DaemonPipeline, AStuckTrackingThreadIsReportedLostAndWithholdsTheWatchdog) 
   CHECK_TEXT(fx.controller.stall_gap_ns >= kStallMs * 1000000ull,
              ("stall alert " + std::to_string(fx.controller.stall_gap_ns / 1000000) + " ms after the last result").c_str());
   UNSIGNED_LONGLONGS_EQUAL(0, fx.controller.alerts_not_lost);
-  // Once per stall period, not more: 1.2 s stuck at 300 ms gives at most 4 (and one for slack).
-  const std::uint64_t stalls = fx.controller.stalled - stalled_before;
-  CHECK_TEXT(stalls >= 1 && stalls <= 5, ("stall alerts while stuck: " + std::to_string(stalls)).c_str());
+  // Once per stall period, not more: stuck_ms (about 1.2 s; more when the test thread woke late)
+  // at 300 ms a period holds at most stuck_ms / 300 + 1 alerts.
+  CHECK_TEXT(stalls_while_stuck >= 1 && stalls_while_stuck <= stuck_ms / kStallMs + 1,
+             ("stall alerts while stuck: " + std::to_string(stalls_while_stuck) + " in " +
+              std::to_string(stuck_ms) + " ms").c_str());
   // The watchdog: fed before, withheld while stuck, fed again after.
   CHECK(keepalives_before > 0);
   CHECK_FALSE(alive_stuck_begin);
