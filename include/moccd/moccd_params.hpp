@@ -36,8 +36,10 @@ struct MoccdParams {
   Real max_sigma_px = 20.0;
   // 0: sigma is used as computed. q > 0 (up to 0.5): sigma is rounded to the log grid
   // min_sigma_px (1+q)^i, so that sample points with nearly the same sigma share one set of window
-  // weights. q = 0.01 / 0.02 cut the instructions a window pixel an iteration by 5.3 / 11.0 % but
-  // lost on the standard suite (76.2 to 66.7 / 69.0 %), so 0 stays (docs/moccd.md).
+  // weights. q = 0.01 / 0.02 cut the instructions a window pixel an iteration by 5.3 / 11.0 %. On
+  // the 80-sequence ranking suite 0.01 raised the frames valid while 12 cm off and 0.02 showed no
+  // difference (docs/moccd.md, "Ranking changes"); 0 stays, because the exact fit meets the
+  // 10 ns budget without it and changing it would move every golden and committed figure.
   Real sigma_quantum = 0;
 
   // Hanek and Beetz (IJCV 2004): gamma1 = 0.5 keeps only pixels confidently on a side for its
