@@ -60,9 +60,40 @@ wait_vm() {
 }
 trap '[ -z "$vm_pid" ] || kill -- "-$vm_pid" 2> /dev/null || true; [ -z "$vm_log" ] || rm -f "$vm_log"' EXIT
 
+# configure PRESET: cmake --preset, then a check that the cache holds every variable the preset
+# sets. When a tree's compiler changes (host-debug was built with GCC before it moved to clang),
+# CMake wipes its cache and configures again without the preset's variables: such a host-debug
+# tree came out without sanitizers, silently. A second configure applies them; a tree that still
+# disagrees stops the run.
+configure() {
+  local preset=$1 attempt output wrong
+  for attempt in 1 2; do
+    output=$(cmake --preset "$preset" 2>&1) || { printf '%s\n' "$output" >&2; return 1; }
+    wrong=$(printf '%s\n' "$output" | preset_variables_not_in "build/$preset/CMakeCache.txt")
+    [ -n "$wrong" ] || return 0
+  done
+  echo "test.sh: build/$preset does not take the preset's settings ($wrong); delete it" >&2
+  return 1
+}
+# preset_variables_not_in CACHE < cmake output: the names of the "Preset CMake variables" whose
+# value the cache does not hold (a compiler given by name matches its full path).
+preset_variables_not_in() {
+  awk -v cache="$1" '
+    BEGIN { while ((getline line < cache) > 0) { i = index(line, "="); if (i == 0) continue
+              name = substr(line, 1, i - 1); sub(/:.*/, "", name); value[name] = substr(line, i + 1) } }
+    /^Preset CMake variables:/ { inside = 1; next }
+    inside && /^$/ { if (seen) exit; next }
+    inside && match($0, /^  [A-Za-z_0-9]+(:[A-Z]+)?="/) {
+      seen = 1; name = substr($0, 3); sub(/[:=].*/, "", name)
+      want = $0; sub(/^[^"]*"/, "", want); sub(/"$/, "", want)
+      have = value[name]; tail = "/" want
+      if (have != want && !(substr(have, length(have) - length(tail) + 1) == tail)) printf "%s ", name
+    }'
+}
+
 for preset in "${presets[@]}"; do
   echo "=== ${preset}: configure and build"
-  cmake --preset "$preset" > /dev/null
+  configure "$preset" || { status=1; summary+=("${preset}: FAILED: not configured"); stage_done "${preset}-build"; continue; }
   cmake --build --preset "$preset" -j "$jobs"
   stage_done "${preset}-build"
   wait_vm
