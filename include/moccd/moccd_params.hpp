@@ -64,9 +64,10 @@ struct MoccdParams {
   // Robust weighting of the sample points (see assemble_normal_equations in moccd.cpp): Tukey's
   // biweight with c = robust_tukey_c times the robust scale of the points' displacements (1.4826
   // times their median, at least robust_min_scale_px); 4.685 is the usual choice (95 % efficiency
-  // under Gaussian noise). Off by default (Hanek's plain CCD): on the rendered standard suite it
-  // did not help (recognition 66.7 % with c = 4.685 against 76.2 % without, moccd-eval, both with
-  // the inner reach below), so it stays a parameter to try on real footage. The floor keeps a
+  // under Gaussian noise). Off by default (Hanek's plain CCD): at c = 4.685 the 60-frame ranking
+  // suite loses fewer frames, but the 120-frame standard suite drifts more (frames within 12 cm
+  // 0.671 -> 0.557, valid while more than 12 cm off 95 -> 236; docs/moccd.md, "Tukey's biweight
+  // and the suites' lengths"), so it stays a parameter to try on real footage. The floor keeps a
   // converged fit, whose displacements are all tiny, from rejecting points for sub-pixel noise.
   Real robust_tukey_c = 0;
   Real robust_min_scale_px = 1.0;
