@@ -46,9 +46,20 @@ PoseDatagram test_pose() {
   p.fit_failure = 0;
   p.iterations = 9;
   p.bad_frames = 1;
+  // Every product in a statement of its own, rounded as make_golden.py rounds it: clang contracts
+  // a * b + c within one expression into a fused multiply-add and at -O3 folds it exactly, which
+  // changed these inputs (not their encoding) in the last bit.
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) p.points[i][j] = 0.1 * (i + 1) + 0.01 * j - 0.05;
-    for (int j = 0; j < 6; ++j) p.point_cov[i][j] = 1e-4 * (i + 1) + 1e-6 * j;
+    const double point_base = 0.1 * (i + 1);
+    const double cov_base = 1e-4 * (i + 1);
+    for (int j = 0; j < 3; ++j) {
+      const double point_step = 0.01 * j;
+      p.points[i][j] = point_base + point_step - 0.05;
+    }
+    for (int j = 0; j < 6; ++j) {
+      const double cov_step = 1e-6 * j;
+      p.point_cov[i][j] = cov_base + cov_step;
+    }
   }
   for (int i = 0; i < 9; ++i) {
     p.phi[i] = 0.25 * i - 1.0;
