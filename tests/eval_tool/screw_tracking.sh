@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# The whole loop on a rendered benchmark sequence (issue 6): the screw-tightening motion, tracked
+# through its reversals by the three-filter bank with the default settings. Renders the standard
+# suite's s03_screw_outstretched (bare forearm, clutter behind; all 120 frames, because the
+# renderer draws motion and scene for the sequence's length, so a shorter one would be another
+# sequence), tracks it with moccd-eval, and checks the trace against the ground truth.
+#
+# Limits, with what was measured on it with GCC -O3 (docs/results.md) and clang -O3: no frame lost
+# (0 of 120 with both); the wrist within 8 cm in every frame (at most 5.1 and 4.2 cm); the mean
+# error good, under 6 cm, for elbow and wrist (3.7 / 3.0 cm and 4.3 / 2.8 cm). The fingertip is
+# printed, not checked: its error is the hand's tilt in depth, which the images barely fix, and it
+# came out 8.7 cm with one compiler's rounding and 15.5 cm with the other's (docs/moccd.md, "Where
+# the tracker fails"). s01_screw_fist, the striped sleeve, is not tracked by the MOCCD's side model
+# at all (docs/results-why.md, issue 7).
+# Usage: screw_tracking.sh MOCCD_RENDER MOCCD_EVAL
+set -uo pipefail
+render_exe="$1"
+eval_exe="$2"
+frames=120
+work="$(mktemp -d /tmp/moccd-screw-tracking.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+
+"$render_exe" --out "$work/s03" --suite standard --sequence s03_screw_outstretched \
+  --frames "$frames" --no-contact-sheet > "$work/render.txt" 2>&1 ||
+  { echo "FAIL: rendering"; cat "$work/render.txt"; exit 1; }
+"$eval_exe" --threads 1 --json "$work/r.json" --trace "$work/t.csv" "$work/s03" > "$work/eval.txt" 2>&1 ||
+  { echo "FAIL: moccd-eval"; cat "$work/eval.txt"; exit 1; }
+cat "$work/eval.txt"
+
+python3 - "$work/s03/groundtruth.csv" "$work/t.csv" "$work/r.json" "$frames" <<'PY'
+import csv, json, math, sys
+truth = list(csv.DictReader(open(sys.argv[1])))
+trace = list(csv.DictReader(open(sys.argv[2])))
+report = json.load(open(sys.argv[3]))
+frames = int(sys.argv[4])
+failures = []
+def need(cond, what):
+    if not cond:
+        failures.append(what)
+
+need(len(trace) == frames and len(truth) == frames, "one trace row and one truth row a frame")
+filters = report["filters"]
+need(sorted(filters) == ["ca", "cp", "cv"], "the default bank of three filters, not %s" % filters)
+
+# The motion reverses: the screw strokes swing the forearm's azimuth one way, pause, and swing it
+# back. Count the sign changes of its rate over the strokes (rates above 0.1 rad/s; a stroke peaks
+# at about 0.5).
+def azimuth(row):
+    return math.atan2(float(row["p2_y"]) - float(row["p1_y"]), float(row["p2_x"]) - float(row["p1_x"]))
+fps = 15.0
+reversals = 0
+last_sign = 0
+for a, b in zip(truth, truth[1:]):
+    rate = (azimuth(b) - azimuth(a)) * fps
+    if abs(rate) < 0.1:
+        continue
+    sign = 1 if rate > 0 else -1
+    if last_sign and sign != last_sign:
+        reversals += 1
+    last_sign = sign
+need(reversals >= 6, "the rendered motion reverses at least 6 times (it did %d times)" % reversals)
+
+lost = [int(r["frame"]) for r in trace if r["state"] == "lost"]
+need(not lost, "no frame lost (lost: %s)" % lost)
+need(all(r["pose_valid"] == "1" for r in trace), "every pose valid")
+worst_wrist = max(float(r["error_p2_m"]) for r in trace)
+need(worst_wrist < 0.08, "the wrist within 8 cm in every frame (worst %.3f m)" % worst_wrist)
+mean = report["sequences"][0]["mean_error_m"]
+need(mean["p1"] < 0.06, "elbow good: mean %.3f m" % mean["p1"])
+need(mean["p2"] < 0.06, "wrist good: mean %.3f m" % mean["p2"])
+
+print("reversals %d, lost %d of %d, worst wrist %.3f m, mean p1 %.3f p2 %.3f p3 %.3f m" %
+      (reversals, len(lost), len(trace), worst_wrist, mean["p1"], mean["p2"], mean["p3"]))
+for f in failures:
+    print("FAIL:", f)
+sys.exit(1 if failures else 0)
+PY
+status=$?
+[ "$status" -eq 0 ] && echo "screw tracking: ok"
+exit "$status"
