@@ -9,8 +9,8 @@
 # (0 of 120 with both); the wrist within 8 cm in every frame (at most 5.1 and 4.2 cm); the mean
 # error good, under 6 cm, for elbow and wrist (3.7 / 3.0 cm and 4.3 / 2.8 cm). The fingertip is
 # printed, not checked: its error is the hand's tilt in depth, which the images barely fix, and it
-# came out 8.7 cm with one compiler's rounding and 15.5 cm with the other's (docs/moccd.md, "Where
-# the tracker fails"). s01_screw_fist, the striped sleeve, is not tracked by the MOCCD's side model
+# came out 8.7 cm with one compiler's rounding and 15.5 cm with the other's (docs/reliability.md,
+# "Determinism"). s01_screw_fist, the striped sleeve, is not tracked by the MOCCD's side model
 # at all (docs/results-why.md, issue 7).
 # Usage: screw_tracking.sh MOCCD_RENDER MOCCD_EVAL
 set -uo pipefail
@@ -27,9 +27,10 @@ trap 'rm -rf "$work"' EXIT
   { echo "FAIL: moccd-eval"; cat "$work/eval.txt"; exit 1; }
 cat "$work/eval.txt"
 
-python3 - "$work/s03/groundtruth.csv" "$work/t.csv" "$work/r.json" "$frames" <<'PY'
-import csv, json, math, sys
-truth = list(csv.DictReader(open(sys.argv[1])))
+python3 - "$work/s03" "$work/t.csv" "$work/r.json" "$frames" <<'PY'
+import csv, json, math, re, sys
+truth = list(csv.DictReader(open(sys.argv[1] + "/groundtruth.csv")))
+fps = float(re.search(r"^fps: *([0-9.]+)", open(sys.argv[1] + "/sequence.yaml").read(), re.M).group(1))
 trace = list(csv.DictReader(open(sys.argv[2])))
 report = json.load(open(sys.argv[3]))
 frames = int(sys.argv[4])
@@ -47,7 +48,6 @@ need(sorted(filters) == ["ca", "cp", "cv"], "the default bank of three filters, 
 # at about 0.5).
 def azimuth(row):
     return math.atan2(float(row["p2_y"]) - float(row["p1_y"]), float(row["p2_x"]) - float(row["p1_x"]))
-fps = 15.0
 reversals = 0
 last_sign = 0
 for a, b in zip(truth, truth[1:]):
