@@ -270,6 +270,8 @@ void Moccd::compute_window_weights(Real sigma, int h, WindowWeights& out) const 
   PixelReal* density = out.density + kMaxHalfWindow;
   PixelReal* w_out = out.w_out + kMaxHalfWindow;
   PixelReal* w_in = out.w_in + kMaxHalfWindow;
+  // The parameters in locals: the stores below could alias params_ for the compiler, which would
+  // then load them again for every pixel.
   const Real step = params_.pixel_step;
   const Real* offset = pixel_offset_ + kMaxHalfWindow;  // d = offset[j] = j step
   const Real one_minus_gamma1 = 1 - gamma1;
@@ -292,8 +294,7 @@ void Moccd::compute_window_weights(Real sigma, int h, WindowWeights& out) const 
     };
     // Pixel j inside the table's range; outer and inner say whether it may count for that side
     // at all, which is known per half of the window, so the loops below test it once rather than
-    // for every pixel. The parameters in locals: the stores below could alias params_ for the
-    // compiler, which would then load them again for every pixel.
+    // for every pixel.
     const auto weigh = [&](int j, bool outer, bool inner) {
       const Real d = offset[j];
       Real a, a_density;
