@@ -62,7 +62,9 @@ Motion::Motion(MotionKind kind, HandConfiguration configuration, double distance
   Random r(hash_key(seed, 0x30710));
   // A person at the left of the view reaching to the right: elbow left of the centre, upper arm
   // going up, left and away to the shoulder.
-  base_.elbow = Vec3(-0.20 + 0.04 * r.normal(), 0.06 + 0.03 * r.normal(), distance);
+  const double elbow_dy = 0.03 * r.normal();  // y before x: random.hpp says why
+  const double elbow_dx = 0.04 * r.normal();
+  base_.elbow = Vec3(-0.20 + elbow_dx, 0.06 + elbow_dy, distance);
   base_.alpha1 = 0.10 * r.normal();
   base_.beta1 = 0.08 * r.normal();
   // The back of the hand towards the cameras, thumb up; a cup is held with the back of the hand

@@ -1,9 +1,17 @@
 // Deterministic random numbers for the renderer. Every image is a pure function of the sequence
 // seed and (frame, camera), so renders are byte-identical whatever the thread count or order.
+//
+// Take every draw in a statement of its own. C++ leaves the order of the calls inside one
+// expression to the compiler (GCC evaluates function arguments right to left, clang left to right),
+// so `Vec3(r.uniform(), r.uniform(), r.uniform())` renders another scene with each. The committed
+// suites were rendered by GCC from such expressions; the statements that replaced them draw in
+// GCC's order, which is why some draw z before y before x.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+
+#include "moccd/types.hpp"
 
 namespace moccd {
 namespace render {
@@ -45,6 +53,14 @@ class Random {
  private:
   std::uint64_t state_;
 };
+
+// Three standard normals, drawn z first (above).
+inline Vec3 normal_vector_zyx(Random& r) {
+  const double z = r.normal();
+  const double y = r.normal();
+  const double x = r.normal();
+  return Vec3(x, y, z);
+}
 
 }  // namespace render
 }  // namespace moccd

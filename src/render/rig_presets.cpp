@@ -75,8 +75,8 @@ bool make_rig(const std::string& name, std::uint64_t seed, RigPreset* preset, st
       in.p2 = 0.0006 * random.normal();
     }
     // Mounting tolerance: a few tenths of a degree and a millimetre or two.
-    const Vec3 toe = placement[c].toe + 0.35 * kDeg * Vec3(random.normal(), random.normal(), random.normal());
-    const Vec3 centre = placement[c].centre - rig_centre + 0.0015 * Vec3(random.normal(), random.normal(), random.normal());
+    const Vec3 toe = placement[c].toe + 0.35 * kDeg * normal_vector_zyx(random);
+    const Vec3 centre = placement[c].centre - rig_centre + 0.0015 * normal_vector_zyx(random);
     const Mat3 R_world_cam = small_rotation(toe.x(), toe.y(), toe.z());
     Mat4 T = Mat4::Identity();
     T.block<3, 3>(0, 0) = R_world_cam.transpose();

@@ -74,8 +74,9 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
   const int posters = 9 + static_cast<int>(r.next() % 4);
   for (int i = 0; i < posters; ++i) {
     const double w = r.uniform(0.35, 0.9) * wall_z / 2.0;
-    const Vec3 corner(r.uniform(-half_width - 0.2, half_width - 0.2), r.uniform(-half_height - 0.2, half_height - 0.3),
-                      wall_z - 0.002 - 0.002 * i);
+    const double y = r.uniform(-half_height - 0.2, half_height - 0.3);  // y before x: random.hpp says why
+    const double x = r.uniform(-half_width - 0.2, half_width - 0.2);
+    const Vec3 corner(x, y, wall_z - 0.002 - 0.002 * i);
     scene.quads.push_back(poster(corner, w, photo_material(photos, r, r.uniform(0.4, 0.6))));
   }
 
@@ -84,7 +85,10 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
     const double side = r.sign();
     const double z = D + r.uniform(0.5, 0.8);
     const Vec3 corner(side * r.uniform(0.25, 0.45) * z - 0.3, -0.55, z);
-    scene.quads.push_back(poster(corner, r.uniform(0.45, 0.7), photo_material(photos, r), side * r.uniform(0.4, 0.8)));
+    const double slant = side * r.uniform(0.4, 0.8);  // last argument first: random.hpp says why
+    const Material photo = photo_material(photos, r);
+    const double width = r.uniform(0.45, 0.7);
+    scene.quads.push_back(poster(corner, width, photo, slant));
   }
 
   // A table below the working hand, its front edge a strong horizontal line. It starts right of
@@ -111,8 +115,13 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
     const double x = c.x() + r.uniform(-0.35, 0.55) * z;
     if (x < c.x() - 0.1) z += 0.4;  // the torso is at the left, 0.2-0.45 m behind the elbow
     b.center = Vec3(x, c.y() + r.uniform(-0.35, 0.25) * z, z);
-    b.half = Vec3(r.uniform(0.05, 0.18), r.uniform(0.05, 0.18), r.uniform(0.05, 0.15));
-    b.axes = rotation_y(r.uniform(-0.7, 0.7)) * rotation_z(r.uniform(-0.15, 0.15));
+    const double half_z = r.uniform(0.05, 0.15);  // z, y, x: random.hpp says why
+    const double half_y = r.uniform(0.05, 0.18);
+    const double half_x = r.uniform(0.05, 0.18);
+    b.half = Vec3(half_x, half_y, half_z);
+    const double roll = r.uniform(-0.15, 0.15);
+    const double yaw = r.uniform(-0.7, 0.7);
+    b.axes = rotation_y(yaw) * rotation_z(roll);
     b.material = (r.next() & 1) ? photo_material(photos, r, r.uniform(0.35, 0.65))
                                 : make_material(Material::Pattern::kUniform, r.uniform(0.1, 0.9), 0, 1);
     scene.boxes.push_back(b);
@@ -123,7 +132,9 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
     Cylinder p;
     const double z = D + r.uniform(0.45, 1.2);
     p.base = Vec3(c.x() + r.uniform(-0.4, 0.6) * z, floor_y, z);
-    p.axis = Vec3(r.uniform(-0.25, 0.25), -1, r.uniform(-0.1, 0.1)).normalized();
+    const double lean_z = r.uniform(-0.1, 0.1);  // z before x: random.hpp says why
+    const double lean_x = r.uniform(-0.25, 0.25);
+    p.axis = Vec3(lean_x, -1, lean_z).normalized();
     p.radius = r.uniform(0.012, 0.05);
     p.length = floor_y + 1.5;
     p.material = make_material(Material::Pattern::kUniform, r.uniform(0.1, 0.95), 0, 1);
@@ -135,9 +146,15 @@ StaticScene make_scene(const LayoutParameters& lp, const PhotoLibrary& photos) {
   for (int i = 0; i < bars; ++i) {
     Box b;
     const double z = D + r.uniform(0.4, 1.0);
-    b.center = Vec3(c.x() + r.uniform(-0.3, 0.4) * z, c.y() + r.uniform(-0.3, 0.3) * z, z);
-    b.half = Vec3(r.uniform(0.4, 1.0), r.uniform(0.008, 0.025), 0.02);
-    b.axes = rotation_z(r.uniform(-0.5, 0.5)) * rotation_y(r.uniform(-0.3, 0.3));
+    const double y = c.y() + r.uniform(-0.3, 0.3) * z;  // y before x: random.hpp says why
+    const double x = c.x() + r.uniform(-0.3, 0.4) * z;
+    b.center = Vec3(x, y, z);
+    const double thickness = r.uniform(0.008, 0.025);
+    const double length = r.uniform(0.4, 1.0);
+    b.half = Vec3(length, thickness, 0.02);
+    const double yaw = r.uniform(-0.3, 0.3);
+    const double roll = r.uniform(-0.5, 0.5);
+    b.axes = rotation_z(roll) * rotation_y(yaw);
     b.material = make_material(Material::Pattern::kUniform, (r.next() & 1) ? r.uniform(0.05, 0.2) : r.uniform(0.75, 0.95), 0, 1);
     scene.boxes.push_back(b);
   }

@@ -51,7 +51,10 @@ struct CameraStatic {
 Lighting make_lighting(std::uint64_t seed) {
   Random r(hash_key(seed, 0x11617));
   Lighting light;
-  light.to_light = Vec3(r.uniform(-0.6, 0.4), r.uniform(-0.95, -0.6), r.uniform(-0.7, -0.3)).normalized();
+  const double to_light_z = r.uniform(-0.7, -0.3);  // z, y, x: random.hpp says why
+  const double to_light_y = r.uniform(-0.95, -0.6);
+  const double to_light_x = r.uniform(-0.6, 0.4);
+  light.to_light = Vec3(to_light_x, to_light_y, to_light_z).normalized();
   light.ambient = r.uniform(0.28, 0.4);
   light.diffuse = r.uniform(0.65, 0.8);
   return light;
@@ -71,12 +74,18 @@ Phi phi_of(const LimbPoints& p, double r1, double r4) {
 Phi coarse_init(const Phi& truth, std::uint64_t seed) {
   Random r(hash_key(seed, 0x1417));
   Phi init = truth;
-  Vec3 direction(r.normal(), r.normal(), r.normal());
+  Vec3 direction = normal_vector_zyx(r);
   direction.normalize();
   const Vec3 offset = r.uniform(0.02, 0.04) * direction;
   for (int i = 0; i < 3; ++i) init(i) += offset(i);
-  for (int i = kAlpha1; i <= kBeta2; ++i) init(i) = wrap_angle(truth(i) + r.sign() * r.uniform(2, 5) * kDeg);
-  for (int i = kR1; i <= kR4; ++i) init(i) = truth(i) * (1 + r.sign() * r.uniform(0.05, 0.12));
+  for (int i = kAlpha1; i <= kBeta2; ++i) {
+    const double side = r.sign();
+    init(i) = wrap_angle(truth(i) + side * r.uniform(2, 5) * kDeg);
+  }
+  for (int i = kR1; i <= kR4; ++i) {
+    const double side = r.sign();
+    init(i) = truth(i) * (1 + side * r.uniform(0.05, 0.12));
+  }
   return init;
 }
 

@@ -571,3 +571,85 @@ TEST(Renderer, TheMeasuredSuitesKeepTheirSeedsAndLengths) {
   std::vector<SequenceSpec> suite;
   CHECK_FALSE(suite_by_name("rank", &suite));
 }
+
+namespace {
+
+// Mean grey level of each of 4 x 3 blocks of an image: coarse enough to ignore a rounding
+// difference in a few pixels, fine enough that a poster, a box or the light moved shows.
+std::vector<double> block_means(const cv::Mat& image) {
+  std::vector<double> means;
+  for (int by = 0; by < 3; ++by) {
+    for (int bx = 0; bx < 4; ++bx) {
+      const cv::Rect block(bx * image.cols / 4, by * image.rows / 3, image.cols / 4, image.rows / 3);
+      means.push_back(cv::mean(image(block))[0]);
+    }
+  }
+  return means;
+}
+
+// Whether measured figures match pinned ones; on a difference prints the measured ones in the form
+// of the pin, so that a deliberate change of the renderer is one paste.
+bool matches_pin(const char* what, const std::vector<double>& pinned, const std::vector<double>& measured,
+                 double tolerance) {
+  bool same = pinned.size() == measured.size();
+  for (std::size_t i = 0; same && i < pinned.size(); ++i) same = std::fabs(pinned[i] - measured[i]) <= tolerance;
+  if (!same) {
+    std::fprintf(stderr, "\n%s differs from its pin; measured:\n", what);
+    for (double v : measured) std::fprintf(stderr, " %.10g,", v);
+    std::fprintf(stderr, "\n");
+  }
+  return same;
+}
+
+}  // namespace
+
+// The scene, the motion, the rig and the coarse initialisation of one short sequence, pinned:
+// they are drawn from one random stream each, in an order that C++ leaves to the compiler when
+// two draws share an expression (render/random.hpp). Fails when a compiler, or a change to the
+// renderer, renders other sequences for the seeds every measured figure of docs/ was taken on.
+// The pins are GCC 12's render, which clang 14 reproduces.
+TEST(Renderer, TheSameSeedRendersTheSameSceneWithEveryCompiler) {
+  // p1, p2, p3 of frames 0 to 2 (m); fx, cy, k1 and t of each camera; the coarse phi; the block
+  // means of two images.
+  const std::vector<double> pinned_truth = {
+      -0.20647987,  0.067064227, 0.908490132, 0.03761007,   0.066881606, 0.887393505, 0.130928592,
+      0.02424899,   0.890504109, -0.207760474, 0.066587399, 0.909300662, 0.036324827, 0.068103367,
+      0.888204035,  0.130050322, 0.026493469, 0.892643677,  -0.209567014, 0.065799624, 0.910361119,
+      0.033400496,  0.042417543, 0.889264492, 0.124840532,  0.001207158, 0.911081605};
+  const std::vector<double> pinned_rig = {
+      253.6160674, 118.1088866, -0.2368055584, 0.03425898312, -0.03238985645, -0.0007454495282,
+      257.1134096, 120.8410521, -0.2464234272, -0.06784875242, -0.03436820278, 0.0002543503004,
+      257.7954321, 121.5615378, -0.2614362512, 0.0343724201,  0.06750084827,  0.0005525722973};
+  const std::vector<double> pinned_init = {-0.213997, 0.050801,  0.893406, 0.127164, 0.04967,
+                                           -0.089154, -0.353076, 0.033797, 0.035148};
+  const std::vector<double> pinned_first_image = {94.713125,   93.57578125, 96.9159375,  96.47625,
+                                                  92.3353125,  88.194375,   100.2423438, 80.643125,
+                                                  105.0029688, 94.79453125, 86.42390625, 77.3125};
+  const std::vector<double> pinned_last_image = {99.32671875, 90.965625,   99.448125,   103.6284375,
+                                                 90.02578125, 105.3804688, 105.7546875, 77.35796875,
+                                                 107.186875,  80.778125,   78.23671875, 78.24640625};
+
+  const Loaded l = load(fist_sequence().dir);
+  std::vector<double> truth;
+  for (const GroundTruthRow& row : l.truth) {
+    for (const Vec3& p : {row.points.p1, row.points.p2, row.points.p3}) truth.insert(truth.end(), {p.x(), p.y(), p.z()});
+  }
+  std::vector<double> rig;
+  for (int c = 0; c < l.rig.camera_count; ++c) {
+    const moccd::CameraIntrinsics& in = l.rig.cameras[c].intrinsics();
+    const Vec3& t = l.rig.cameras[c].t();
+    rig.insert(rig.end(), {in.fx, in.cy, in.k1, t.x(), t.y(), t.z()});
+  }
+  const std::vector<double> init(l.info.init.data(), l.info.init.data() + l.info.init.size());
+  const cv::Mat first = cv::imread(fist_sequence().dir + "/cam0/000000.pgm", cv::IMREAD_UNCHANGED);
+  const cv::Mat last = cv::imread(fist_sequence().dir + "/cam2/000002.pgm", cv::IMREAD_UNCHANGED);
+
+  // Every group is compared, so that a failure prints all that moved. The tolerances are the
+  // files' decimals (truth 9, init 6) and a hundredth of a grey level.
+  bool same = matches_pin("ground truth", pinned_truth, truth, 2e-9);
+  same &= matches_pin("rig", pinned_rig, rig, 1e-6);
+  same &= matches_pin("coarse init", pinned_init, init, 1e-6);
+  same &= matches_pin("cam0/000000.pgm", pinned_first_image, block_means(first), 0.01);
+  same &= matches_pin("cam2/000002.pgm", pinned_last_image, block_means(last), 0.01);
+  CHECK_TRUE(same);
+}
