@@ -58,6 +58,8 @@ for r in rows:  # the estimate: the forearm between p1 and p2 has the sequence's
     p2 = [float(r[k]) for k in ("p2_x", "p2_y", "p2_z")]
     assert abs(math.dist(p1, p2) - 0.27) < 1e-3, "forearm length of the estimate"
     assert 0 < float(r["r1"]) < 0.2 and 0 < float(r["r4"]) < 0.2, "radii of the estimate"
+    for k in ("sigma_p1_m", "sigma_p2_m", "sigma_p3_m"):  # the published covariance's spread
+        assert 0 < float(r[k]) < 1, k
 PY
 python3 - "$work/t.csv" "$work/b.csv" <<'PY' || fail "bank trace CSV"
 import csv, sys

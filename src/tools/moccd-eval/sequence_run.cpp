@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -58,11 +59,20 @@ bool prepare_sequence(const std::string& dir, const EvalOptions& options, Sequen
   return true;
 }
 
+namespace {
+// The standard deviation along a point's least certain direction, from its covariance.
+double largest_sigma(const Mat3& cov) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> eigen(cov, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, eigen.eigenvalues()(2)));
+}
+}  // namespace
+
 std::string trace_csv(const std::vector<SequenceRun>& runs) {
   std::string text =
       "sequence,frame,state,pose_valid,winner_model,rule,confirmation,separation,"
       "prediction_distance,iterations,converged,failure,cameras_used,error_p1_m,error_p2_m,"
-      "error_p3_m,p1_x,p1_y,p1_z,p2_x,p2_y,p2_z,p3_x,p3_y,p3_z,alpha1,beta1,alpha2,beta2,r1,r4\n";
+      "error_p3_m,p1_x,p1_y,p1_z,p2_x,p2_y,p2_z,p3_x,p3_y,p3_z,alpha1,beta1,alpha2,beta2,r1,r4,"
+      "sigma_p1_m,sigma_p2_m,sigma_p3_m\n";
   char line[1024];
   for (const SequenceRun& run : runs) {
     for (const FrameTrace& row : run.trace) {
@@ -77,14 +87,15 @@ std::string trace_csv(const std::vector<SequenceRun>& runs) {
       std::snprintf(line, sizeof line,
                     "%s,%d,%s,%d,%s,%s,%.3f,%.3f,%.3f,%d,%d,%s,%d,%s,"
                     "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
-                    "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                    "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
                     run.score.name.c_str(), row.frame, track_state_name(o.state),
                     o.pose_valid ? 1 : 0, o.winner >= 0 ? motion_model_name(o.winner_model) : "",
                     wta_rule_name(o.rule), o.confirmation, o.separation, o.prediction_distance,
                     o.iterations, o.converged ? 1 : 0, fit_failure_name(o.failure),
                     o.cameras_used, errors, p.p1.x(), p.p1.y(), p.p1.z(), p.p2.x(), p.p2.y(),
                     p.p2.z(), p.p3.x(), p.p3.y(), p.p3.z(), o.phi[kAlpha1], o.phi[kBeta1],
-                    o.phi[kAlpha2], o.phi[kBeta2], o.phi[kR1], o.phi[kR4]);
+                    o.phi[kAlpha2], o.phi[kBeta2], o.phi[kR1], o.phi[kR4], largest_sigma(o.point_cov[0]),
+                    largest_sigma(o.point_cov[1]), largest_sigma(o.point_cov[2]));
       text += line;
     }
   }
