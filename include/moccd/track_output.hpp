@@ -27,6 +27,8 @@ struct TrackOutput {
   bool pose_valid = false;  // false whenever state is kLost
 
   Phi phi = Phi::Zero();          // the winning measurement (the filters' input)
+  // The fit's own covariance: it ignores the model's error and is no error bound (measured errors
+  // are a median 7 to 12 of its sigmas, docs/pose-stream.md).
   PhiCov phi_cov = PhiCov::Zero();
   LimbPoints points{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
   Mat3 point_cov[3] = {Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};  // p1, p2, p3
