@@ -69,6 +69,7 @@ tracker:
   # prior_sigma:   [0.03, 0.03, 0.03, 0.12, 0.12, 0.12, 0.12, 0.006, 0.006]
   # initial_sigma: [0.05, 0.05, 0.05, 0.2, 0.2, 0.2, 0.2, 0.008, 0.008]
   moccd:                       # any field of moccd_params.hpp by its name; defaults otherwise
+    hand_outline: paper        # paper (flat hand, fingers together) | pointing (a task that points)
     samples_per_camera: 48
     max_iterations: 20
 

@@ -43,8 +43,9 @@ class LimbContour {
   static constexpr int kMinSamples = 2;  // both ends of the curve
 
   // Init only. samples_per_camera in [kMinSamples, capacity::kMaxSamplePoints]; positive, finite
-  // lengths.
+  // lengths. The hand's outline is the paper's unless given.
   Status configure(const PersonDimensions& person, int samples_per_camera, Message& error);
+  Status configure(const PersonDimensions& person, int samples_per_camera, HandOutline outline, Message& error);
 
   // No heap. Degenerate geometry (limb pointing at the camera, a point behind the camera,
   // coincident control points) never produces NaN silently: it sets out.status and returns it.
@@ -72,10 +73,12 @@ class LimbContour {
   Status outline_3d(const Phi& phi, const Vec3& camera_center_world, Vec3 out[capacity::kOutlinePoints]) const;
 
   const PersonDimensions& person() const { return person_; }
+  HandOutline outline() const { return outline_; }
   int samples_per_camera() const { return samples_; }
 
  private:
   PersonDimensions person_{0, 0};
+  HandOutline outline_ = HandOutline::kPaper;
   int samples_ = 0;
 };
 

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross()
 #include <cmath>
+#include <cstdint>
 
 #include "moccd/capacity.hpp"
 #include "moccd/dual.hpp"
@@ -14,6 +15,11 @@
 #include "moccd/types.hpp"
 
 namespace moccd {
+
+// Which outline the hand has (limb_model::sections_of). The paper's is a flat hand, fingers
+// together; a deployment whose task is pointing may choose the pointing hand.
+enum class HandOutline : std::uint8_t { kPaper, kPointing };
+const char* hand_outline_name(HandOutline outline);
 
 struct PersonDimensions {
   Real forearm_length;  // metres, elbow p1 to wrist p2
@@ -65,6 +71,32 @@ inline constexpr Section kSections[capacity::kSections] = {
     {Segment::kHand, 0.8, RadiusRule::kMetres, kR6},
     {Segment::kHand, 1.0, RadiusRule::kMetres, 0.0},
 };
+// A pointing hand's outline: the forearm, the wrist and the knuckles as above, then one finger.
+// The paper's outline is a flat hand with the fingers together; on a pointing hand its breadth
+// past the knuckles lies over background on both sides of the index finger, and the fit pulls its
+// tip back onto the palm by tilting the hand (docs/moccd.md). Here the folded fingers end a little
+// past the knuckles, and the section at 0.65 of the hand is the index finger alone: about 1.8 cm
+// across (adult index finger breadth at the proximal phalanx), so 0.9 cm; its cone runs to the
+// fingertip p3. Measured on the rendered ranking suite, pointing hands: pairs under 12 cm 29 -> 39
+// of 48, frames valid while more than 12 cm off 221 -> 111; flat outstretched hands get worse
+// (40 -> 37, 93 -> 154), so it is an outline for a task known to point, not a default.
+inline constexpr Real kPointingFingerRadius = 0.009;  // metres
+inline constexpr Real kPointingFingerAt = 0.65;       // of the hand length
+inline constexpr Section kPointingSections[capacity::kSections] = {
+    {Segment::kForearm, 0.0, RadiusRule::kTimesR1, 1.0},
+    {Segment::kForearm, 0.5, RadiusRule::kTimesR1, kR2PerR1},
+    {Segment::kForearm, 0.9, RadiusRule::kTimesR1, kR3PerR1},
+    {Segment::kHand, 0.0, RadiusRule::kTimesR4, 1.0},
+    {Segment::kHand, 0.55, RadiusRule::kTimesR4, kR5PerR4},
+    {Segment::kHand, kPointingFingerAt, RadiusRule::kMetres, kPointingFingerRadius},
+    {Segment::kHand, 1.0, RadiusRule::kMetres, 0.0},
+};
+
+// The cross-sections of an outline.
+constexpr const Section* sections_of(HandOutline outline) {
+  return outline == HandOutline::kPointing ? kPointingSections : kSections;
+}
+
 // Sections with a radius (all but the fingertip): each gives one outline point on either side.
 inline constexpr int kRadiusSections = capacity::kSections - 1;
 static_assert(2 * kRadiusSections + 1 == capacity::kOutlinePoints, "13 outline points: 6 per side + tip");
@@ -109,12 +141,13 @@ LimbGeometry<T> limb_geometry(const PhiT<T>& phi, const PersonDimensions& person
   return g;
 }
 
-// Radius of every section of limb_model::kSections (the last, the fingertip, is 0).
+// Radius of every section of the outline (the last, the fingertip, is 0).
 template <typename T>
-void section_radii(const PhiT<T>& phi, T radii[capacity::kSections]) {
+void section_radii(const PhiT<T>& phi, T radii[capacity::kSections], HandOutline outline = HandOutline::kPaper) {
   using limb_model::RadiusRule;
+  const limb_model::Section* sections = limb_model::sections_of(outline);
   for (int i = 0; i < capacity::kSections; ++i) {
-    const limb_model::Section& s = limb_model::kSections[i];
+    const limb_model::Section& s = sections[i];
     switch (s.rule) {
       case RadiusRule::kTimesR1: radii[i] = s.factor * phi(kR1); break;
       case RadiusRule::kTimesR4: radii[i] = s.factor * phi(kR4); break;
@@ -123,7 +156,8 @@ void section_radii(const PhiT<T>& phi, T radii[capacity::kSections]) {
   }
 }
 
-// The 13 outline points of the model as camera `camera_center` sees it; on any scalar.
+// The 13 outline points of the model (with the hand's `outline`) as camera `camera_center` sees
+// it; on any scalar.
 //
 // The paper cuts the model with the plane spanned by the camera-to-wrist vector v and the forearm
 // direction. Taken literally that plane contains the camera centre, so all of it projects onto a
@@ -144,7 +178,7 @@ void section_radii(const PhiT<T>& phi, T radii[capacity::kSections]) {
 // camera sits at the wrist, or when r1 or r4 is not positive.
 template <typename T>
 Status limb_outline(const PhiT<T>& phi, const PersonDimensions& person, const Vec3& camera_center,
-                    Vec3T<T> out[capacity::kOutlinePoints]) {
+                    Vec3T<T> out[capacity::kOutlinePoints], HandOutline outline = HandOutline::kPaper) {
   using std::sqrt;
   using limb_model::kRadiusSections;
   if (!(value_of(phi(kR1)) > 0) || !(value_of(phi(kR4)) > 0)) return Status::kDegenerate;
@@ -162,9 +196,10 @@ Status limb_outline(const PhiT<T>& phi, const PersonDimensions& person, const Ve
     side[k] = n / length;
   }
   T radii[capacity::kSections];
-  section_radii(phi, radii);
+  section_radii(phi, radii, outline);
+  const limb_model::Section* sections = limb_model::sections_of(outline);
   for (int i = 0; i < capacity::kSections; ++i) {
-    const limb_model::Section& s = limb_model::kSections[i];
+    const limb_model::Section& s = sections[i];
     const bool hand = s.segment == limb_model::Segment::kHand;
     const Vec3T<T>& start = hand ? g.p2 : g.p1;
     const Vec3T<T>& axis = hand ? g.hand_axis : g.forearm_axis;

@@ -3,11 +3,18 @@
 // along the normal are in pixels, angles in radians, lengths in metres.
 #pragma once
 
+#include "moccd/limb_model.hpp"
 #include "moccd/types.hpp"
 
 namespace moccd {
 
 struct MoccdParams {
+  // The hand's outline: the paper's flat hand with the fingers together, or a pointing hand for a
+  // task known to point (limb_model::kPointingSections gives the measurements for and against).
+  // The tracker is not told the hand's configuration, and letting the bank choose between the two
+  // outlines did not pick the right one (docs/moccd.md), so it is a deployment's choice.
+  HandOutline hand_outline = HandOutline::kPaper;
+
   // Sample points along the projected contour of each camera. 48 over a curve of some 600 to 900 px
   // (a forearm and hand at 0.85 to 1.75 m in VGA) is one every 12 to 20 px: dense enough that the
   // smoothed statistics stay local. The cost grows linearly with it (docs/performance.md: a fit of

@@ -28,6 +28,11 @@ Real twice_signed_area(const Vec2 points[kPoints]) {
 }  // namespace
 
 Status LimbContour::configure(const PersonDimensions& person, int samples_per_camera, Message& error) {
+  return configure(person, samples_per_camera, HandOutline::kPaper, error);
+}
+
+Status LimbContour::configure(const PersonDimensions& person, int samples_per_camera, HandOutline outline,
+                              Message& error) {
   if (!(std::isfinite(person.forearm_length) && person.forearm_length > 0 && std::isfinite(person.hand_length) &&
         person.hand_length > 0)) {
     error.set("forearm and hand lengths must be positive and finite (%g, %g m)", person.forearm_length,
@@ -39,12 +44,13 @@ Status LimbContour::configure(const PersonDimensions& person, int samples_per_ca
     return Status::kInvalidArgument;
   }
   person_ = person;
+  outline_ = outline;
   samples_ = samples_per_camera;
   return Status::kOk;
 }
 
 Status LimbContour::outline_3d(const Phi& phi, const Vec3& camera_center_world, Vec3 out[kPoints]) const {
-  return limb_outline(phi, person_, camera_center_world, out);
+  return limb_outline(phi, person_, camera_center_world, out, outline_);
 }
 
 Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour& out) const {
@@ -56,7 +62,7 @@ Status LimbContour::compute(const Phi& phi, const Camera& camera, CameraContour&
   PhiT<D> seeded;
   for (int i = 0; i < kPhiDim; ++i) seeded(i) = D::variable(phi(i), i);
   Vec3T<D> outline[kPoints];
-  const Status outline_status = limb_outline(seeded, person_, camera.center_world(), outline);
+  const Status outline_status = limb_outline(seeded, person_, camera.center_world(), outline, outline_);
   if (!ok(outline_status)) return out.status = outline_status;
 
   // Project the control points; the duals carry d pixel / d phi through the camera model.

@@ -5,6 +5,10 @@
 
 namespace moccd {
 
+const char* hand_outline_name(HandOutline outline) {
+  return outline == HandOutline::kPointing ? "pointing" : "paper";
+}
+
 Real wrist_bend(const Phi& phi) {
   const Vec3 forearm = limb_direction(phi(kAlpha1), phi(kBeta1));
   const Vec3 hand = limb_direction(phi(kAlpha2), phi(kBeta2));

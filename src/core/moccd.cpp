@@ -170,7 +170,7 @@ Status Moccd::configure(const MoccdParams& params, const PersonDimensions& perso
                          window_weights_[0]);
   compute_window_weights(params.max_sigma_px, half_window_of(params.max_sigma_px),
                          window_weights_[1]);
-  return limb_.configure(person, params.samples_per_camera, error);
+  return limb_.configure(person, params.samples_per_camera, params.hand_outline, error);
 }
 
 // Samples the grey values along every normal of one camera's contour, with a window that follows

@@ -78,6 +78,13 @@ void read_moccd(ConfigReader& r, const YAML::Node& node, MoccdParams& params) {
         known = true;
       }
     }
+    if (name == "hand_outline") {
+      const std::string v = r.text(entry.second, key);
+      if (v == "paper") params.hand_outline = HandOutline::kPaper;
+      else if (v == "pointing") params.hand_outline = HandOutline::kPointing;
+      else r.fail(key, "must be paper or pointing");
+      known = true;
+    }
     if (!known) r.fail(key, "unknown key");
   }
 }
@@ -193,6 +200,7 @@ std::vector<TrackerSetting> tracker_settings(const TrackerConfig& t) {
   out.push_back(number_setting("tracker.nominal_fps", 1.0 / t.nominal_frame_interval, false));
   out.push_back(text_setting("tracker.prior_sigma", phi_text(t.prior_sigma)));
   out.push_back(text_setting("tracker.initial_sigma", phi_text(t.initial_sigma)));
+  out.push_back(text_setting("tracker.moccd.hand_outline", hand_outline_name(t.moccd.hand_outline)));
   for (const IntParam& p : kMoccdInts)
     out.push_back(number_setting(std::string("tracker.moccd.") + p.name, t.moccd.*p.member, true));
   for (const RealParam& p : kMoccdReals)

@@ -11,6 +11,7 @@
 
 #include <CppUTest/TestHarness.h>
 
+using moccd::HandOutline;
 using moccd::MotionModel;
 using moccd::Reinitialisation;
 using moccd::TrackerConfig;
@@ -42,6 +43,7 @@ TrackerConfig off_default() {
   t.moccd.gamma1 = 0.1;
   t.moccd.min_radius = 0.02;
   t.moccd.sigma_quantum = 0.015;
+  t.moccd.hand_outline = HandOutline::kPointing;
   return t;
 }
 
@@ -110,6 +112,11 @@ TEST(EvalTrackerSettings, AssignmentsSetNestedAndTopLevelKeys) {
   CHECK(t.models[1] == MotionModel::kConstantAcceleration);
   CHECK(t.reinitialisation == Reinitialisation::kCoarsePose);
   LONGS_EQUAL(TrackerConfig{}.moccd.samples_per_camera, t.moccd.samples_per_camera);
+  CHECK(t.moccd.hand_outline == HandOutline::kPaper);
+  CHECK_TEXT(settings.assign("tracker.moccd.hand_outline=pointing", error), error.c_str());
+  CHECK(settings.config().moccd.hand_outline == HandOutline::kPointing);
+  CHECK_FALSE(settings.assign("tracker.moccd.hand_outline=fist", error));
+  STRCMP_CONTAINS("tracker.moccd.hand_outline: must be paper or pointing", error.c_str());
 }
 
 TEST(EvalTrackerSettings, AssignmentsApplyOverTheFile) {
@@ -203,7 +210,7 @@ TEST(EvalTrackerSettings, EverySettingReadsBackAsTheSameValue) {
   settings.config() = off_default();
   const TrackerConfig& t = settings.config();
   const auto wanted = moccd::tracker_settings(t);
-  LONGS_EQUAL(10 + 8 + 26, wanted.size());  // top-level keys but parallel_instances; ints; reals
+  LONGS_EQUAL(10 + 1 + 8 + 26, wanted.size());  // top-level keys but parallel_instances; outline; ints; reals
   TrackerSettings again;
   for (const TrackerSetting& s : wanted) CHECK_TEXT(again.assign(s.key + "=" + s.yaml, error), error.c_str());
   const auto got = moccd::tracker_settings(again.config());
@@ -211,5 +218,5 @@ TEST(EvalTrackerSettings, EverySettingReadsBackAsTheSameValue) {
     STRCMP_EQUAL(wanted[i].key.c_str(), got[i].key.c_str());
     STRCMP_EQUAL(wanted[i].yaml.c_str(), got[i].yaml.c_str());
   }
-  LONGS_EQUAL(16, settings.changed().size());  // every key changed above, and none else
+  LONGS_EQUAL(17, settings.changed().size());  // every key changed above, and none else
 }

@@ -28,10 +28,11 @@ Camera downward_camera(const Vec3& center, const CameraIntrinsics& in = vga_pinh
   return camera;
 }
 
-LimbContour make_contour(int samples) {
+LimbContour make_contour(int samples, HandOutline outline = HandOutline::kPaper) {
   LimbContour contour;
   Message error;
-  CHECK_TEXT(ok(contour.configure(kPerson, samples, error)), error.c_str());
+  CHECK_TEXT(ok(contour.configure(kPerson, samples, outline, error)), error.c_str());
+  CHECK(contour.outline() == outline);
   return contour;
 }
 
@@ -198,10 +199,13 @@ TEST(Contour, NormalsPointOutOfTheSilhouette) {
   }
 }
 
-TEST(Contour, SampleJacobiansMatchCentralDifferences) {
+namespace {
+
+// Samples whose dual-number Jacobian was compared with central differences, over random poses.
+int check_sample_jacobians(HandOutline outline) {
   Camera cameras[3];
   make_rig(cameras);
-  const LimbContour contour = make_contour(40);
+  const LimbContour contour = make_contour(40, outline);
   std::mt19937 rng(23);
   int checked = 0;
   CameraContour out, plus, minus;
@@ -232,7 +236,29 @@ TEST(Contour, SampleJacobiansMatchCentralDifferences) {
       }
     }
   }
-  CHECK(checked > 1800);
+  return checked;
+}
+
+}  // namespace
+
+TEST(Contour, SampleJacobiansMatchCentralDifferences) { CHECK(check_sample_jacobians(HandOutline::kPaper) > 1800); }
+
+TEST(Contour, SampleJacobiansMatchCentralDifferencesWithThePointingHand) {
+  CHECK(check_sample_jacobians(HandOutline::kPointing) > 1800);
+}
+
+TEST(Contour, ThePointingHandIsOneFingerWidePastTheKnuckles) {
+  // The limb seen from above as in ControlPointsOfALimbSeenFromAbove (500 px per metre): the
+  // section past the knuckles is 2 x 0.9 cm = 9 px across instead of the paper's 2 x 2.6 cm.
+  const Phi phi = make_phi(Vec3::Zero(), 0, 0, 0, 0, 0.05, 0.04);
+  const Camera camera = downward_camera(Vec3(0.27, 0, 1));
+  CameraContour paper, pointing;
+  CHECK(make_contour(60).compute(phi, camera, paper) == Status::kOk);
+  CHECK(make_contour(60, HandOutline::kPointing).compute(phi, camera, pointing) == Status::kOk);
+  DOUBLES_EQUAL(26, (paper.control_points[7] - paper.control_points[5]).norm(), 1e-9);
+  DOUBLES_EQUAL(9, (pointing.control_points[7] - pointing.control_points[5]).norm(), 1e-9);
+  DOUBLES_EQUAL(319.5 + 500 * 0.65 * 0.19, pointing.control_points[5](0), 1e-9);
+  CHECK((paper.control_points[4] - pointing.control_points[4]).norm() < 1e-12);
 }
 
 TEST(Contour, FirstSampleJacobianIsTheChainRule) {

@@ -102,6 +102,30 @@ TEST(LimbModel, OutlineOfALimbAlongXSeenFromAbove) {
   check_vec(Vec3(lf + lh, 0, 0), out[6], 1e-16);
 }
 
+TEST(LimbModel, ThePointingOutlineIsOneFingerPastTheKnuckles) {
+  // The same limb as above with the pointing hand: everything up to the knuckles as the paper's,
+  // then the index finger, 0.9 cm at 0.65 of the hand, and the same fingertip.
+  const Real r1 = 0.05, r4 = 0.04;
+  const Phi phi = make_phi(Vec3::Zero(), 0, 0, 0, 0, r1, r4);
+  Vec3 paper[capacity::kOutlinePoints], pointing[capacity::kOutlinePoints];
+  CHECK(limb_outline(phi, kPerson, Vec3(0.27, 0, 1), paper) == Status::kOk);
+  CHECK(limb_outline(phi, kPerson, Vec3(0.27, 0, 1), pointing, HandOutline::kPointing) == Status::kOk);
+  const Real lf = 0.27, lh = 0.19;
+  for (int i = 0; i < 5; ++i) {
+    check_vec(paper[i], pointing[i], 0);
+    check_vec(paper[12 - i], pointing[12 - i], 0);
+  }
+  check_vec(Vec3(lf + 0.65 * lh, -0.009, 0), pointing[5], 1e-16);
+  check_vec(Vec3(lf + 0.65 * lh, 0.009, 0), pointing[7], 1e-16);
+  check_vec(paper[6], pointing[6], 0);
+  Real radii[capacity::kSections];
+  section_radii(phi, radii, HandOutline::kPointing);
+  DOUBLES_EQUAL(0.044, radii[4], 1e-17);
+  DOUBLES_EQUAL(0.009, radii[5], 0);
+  STRCMP_EQUAL("pointing", hand_outline_name(HandOutline::kPointing));
+  STRCMP_EQUAL("paper", hand_outline_name(HandOutline::kPaper));
+}
+
 TEST(LimbModel, HandSectionsUseTheHandAxis) {
   // Forearm along +x, hand bent 90 degrees to +y; camera above the wrist. Hand outline direction
   // is (-z) x (+y) = +x: side A of the hand at +x of its axis.

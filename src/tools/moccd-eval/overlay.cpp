@@ -40,7 +40,7 @@ cv::Point fixed(const Vec2& p) {
 }  // namespace
 
 OverlayWriter::OverlayWriter(const std::string& dir, const std::string& sequence_name,
-                             const Rig& rig, const PersonDimensions& person)
+                             const Rig& rig, const PersonDimensions& person, HandOutline outline)
     : folder_(dir + "/" + sequence_name), name_(sequence_name), rig_(rig) {
   while (folder_.size() > 1 && folder_.find("//") != std::string::npos) {
     folder_.erase(folder_.find("//"), 1);
@@ -52,7 +52,7 @@ OverlayWriter::OverlayWriter(const std::string& dir, const std::string& sequence
     return;
   }
   Message message;
-  if (!ok(contour_.configure(person, capacity::kMaxSamplePoints, message))) {
+  if (!ok(contour_.configure(person, capacity::kMaxSamplePoints, outline, message))) {
     error_ = std::string("overlay contour: ") + message.c_str();
   }
 }

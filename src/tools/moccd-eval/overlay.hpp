@@ -15,9 +15,10 @@ namespace eval {
 
 class OverlayWriter {
  public:
-  // Writes into dir/<sequence_name>/cam<c>_<frame>.png.
+  // Writes into dir/<sequence_name>/cam<c>_<frame>.png; draws the estimate with the hand's outline
+  // the tracker fits.
   OverlayWriter(const std::string& dir, const std::string& sequence_name, const Rig& rig,
-                const PersonDimensions& person);
+                const PersonDimensions& person, HandOutline outline);
 
   // false with a reason when the folder cannot be made or the contour not configured.
   bool ready(std::string& error) const;

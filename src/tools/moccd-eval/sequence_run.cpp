@@ -196,7 +196,8 @@ SequenceRun run_sequence(const SequenceJob& job, const EvalOptions& options,
   std::unique_ptr<OverlayWriter> overlay;
   if (!options.overlay_dir.empty()) {
     overlay = std::make_unique<OverlayWriter>(options.overlay_dir, job.info.name, job.rig,
-                                              job.info.person);
+                                              job.info.person,
+                                              options.tracker.config().moccd.hand_outline);
     if (!overlay->ready(error)) return finish(error);
   }
 
