@@ -19,6 +19,7 @@
 #include "file/pgm_reader.hpp"
 #include "moccd/angles.hpp"
 #include "moccd/eval/tool_input.hpp"
+#include "moccd/eval/tracker_settings.hpp"
 #include "moccd/io/sequence.hpp"
 #include "moccd/moccd.hpp"
 #include "moccd/tracker.hpp"
@@ -36,6 +37,7 @@ struct Options {
   double converged_cm = 2.0;
   unsigned seed = 1;
   std::vector<int> cameras;  // empty: all
+  eval::TrackerSettings settings;  // the tracker's, so that a setting's fit can be measured
   std::vector<std::string> dirs;
 };
 
@@ -52,9 +54,14 @@ const char* kUsage =
     "  --converged-cm X       a fit has returned when p1, p2 and p3 are all within X cm (default 2)\n"
     "  --seed N               random seed (default 1)\n"
     "  --cameras LIST         comma-separated camera indices to fit with (default all)\n"
+    "  --set KEY=VALUE        one tracker setting by its dotted key, as moccd-eval takes it, e.g.\n"
+    "                         --set tracker.moccd.hand_outline=pointing; repeatable. The fit uses\n"
+    "                         tracker.moccd and tracker.initial_sigma (its prior)\n"
     "  --help                 this text\n";
 
-bool parse(int argc, char** argv, Options& o) {
+// false with the reason in `error` when a --set is refused; false with it empty on any other
+// bad command line.
+bool parse(int argc, char** argv, Options& o, std::string& error) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -84,12 +91,15 @@ bool parse(int argc, char** argv, Options& o) {
       }
     } else if (a == "--seed" && has_value) {
       o.seed = static_cast<unsigned>(std::atoi(argv[++i]));
+    } else if (a == "--set" && has_value) {
+      if (!o.settings.assign(argv[++i], error)) return false;
     } else if (a.size() > 1 && a[0] == '-') {
       return false;
     } else {
       o.dirs.push_back(a);
     }
   }
+  if (!o.settings.check(error)) return false;
   return !o.dirs.empty() && o.trials > 0 && o.every > 0 && o.converged_cm > 0 &&
          o.degrees_per_cm >= 0;
 }
@@ -118,12 +128,18 @@ double mean(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   Options options;
-  if (!parse(argc, argv, options)) {
-    std::fprintf(stderr, "moccd-converge: bad command line (an unknown option, a bad value or no "
-                 "SEQUENCE_DIR)\n%s", kUsage);
+  std::string parse_error;
+  if (!parse(argc, argv, options, parse_error)) {
+    if (!parse_error.empty()) {
+      std::fprintf(stderr, "moccd-converge: %s\n", parse_error.c_str());
+    } else {
+      std::fprintf(stderr, "moccd-converge: bad command line (an unknown option, a bad value or no "
+                   "SEQUENCE_DIR)\n%s", kUsage);
+    }
     return 2;
   }
-  const TrackerConfig tracker;  // the prior and parameters the tracker starts a track with
+  // The prior and parameters the tracker starts a track with.
+  const TrackerConfig& tracker = options.settings.config();
   const PhiCov prior_cov = tracker.initial_sigma.cwiseProduct(tracker.initial_sigma).asDiagonal();
   std::mt19937 rng(options.seed);
   std::normal_distribution<double> gauss(0, 1);
