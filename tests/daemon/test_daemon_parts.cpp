@@ -300,6 +300,16 @@ TEST(DaemonConfig, TrackerLossKeysReachTheTracker) {
   STRCMP_CONTAINS("tracker.reinitialisation: must be last_good or coarse_pose", error.c_str());
 }
 
+TEST(DaemonConfig, TheHandOutlineReachesTheTracker) {
+  CHECK_TEXT(ok(load_text("version: 1\n", config, error)), error.c_str());
+  CHECK(config.tracker.moccd.hand_outline == HandOutline::kPaper);
+  CHECK_TEXT(ok(load_text("version: 1\ntracker:\n  moccd:\n    hand_outline: pointing\n", config, error)),
+             error.c_str());
+  CHECK(config.tracker.moccd.hand_outline == HandOutline::kPointing);
+  CHECK(!ok(load_text("version: 1\ntracker:\n  moccd:\n    hand_outline: flat\n", config, error)));
+  STRCMP_CONTAINS("tracker.moccd.hand_outline: must be paper or pointing", error.c_str());
+}
+
 TEST(DaemonConfig, RigFormats) {
   CHECK(ok(load_text("version: 1\nrig_format: opencv\nrig: [/c/a.yml, /c/b.yml]\nopencv_board_view: 3\n",
                      config, error)));
