@@ -13,6 +13,10 @@ Usage:
   scripts/results-why.py person TRACE.csv REPORT.json
       the insufficient pairs, lost frames and median confirmation and separation per rendered
       person (clothing), with the frames within 6 and 12 cm and how many of them were lost
+  scripts/results-why.py configuration TRACE.csv REPORT.json
+      per hand configuration (the third part of a suite's sequence names, e.g. r17_screw_pointing_p1):
+      the pairs whose mean error is under 12 cm, the valid frames, those more than 12 cm off and,
+      of them, those where only the fingertip p3 is
   scripts/results-why.py window TRACE.csv BANK.csv SEQUENCE FIRST LAST
       frame by frame: state, winner, rule, errors, and per filter its start and fit error (worst
       point, cm), confirmation and distance from its start
@@ -181,6 +185,26 @@ def person(trace_path, report_path):
                sum(r["state"] == "lost" for r in within12)))
 
 
+def configuration(trace_path, report_path):
+    trace = read_trace(trace_path)
+    report = json.load(open(report_path))
+    by_configuration = collections.OrderedDict()
+    for s in sorted(report["sequences"], key=lambda s: s["name"].split("_")[2]):
+        by_configuration.setdefault(s["name"].split("_")[2], []).append(s)
+    print("| configuration | pairs under 12 cm | valid frames | valid while more than 12 cm off "
+          "| of them only p3 |")
+    print("|---|---|---|---|---|")
+    for name, sequences in by_configuration.items():
+        under = sum(s["mean_error_m"][p] is not None and s["mean_error_m"][p] < 0.12
+                    for s in sequences for p in POINTS)
+        valid = [r for s in sequences for r in trace[s["name"]]
+                 if r["pose_valid"] == "1" and worst(r) is not None]
+        off = [r for r in valid if worst(r) > 0.12]
+        only_p3 = [r for r in off if max(float(r["error_%s_m" % p]) for p in POINTS[:2]) <= 0.12]
+        print("| %s | %d of %d | %d | %d | %d |" %
+              (name, under, 3 * len(sequences), len(valid), len(off), len(only_p3)))
+
+
 def window(trace_path, bank_path, sequence, first, last):
     trace, bank = read_trace(trace_path), read_bank(bank_path)
     name = next(n for n in trace if n.startswith(sequence))
@@ -243,7 +267,8 @@ def first(trace_path, pf_path=None):
 
 def main():
     commands = {"still": (still, 1), "flips": (flips, 2), "bank": (bank_figures, 2),
-                "person": (person, 2), "window": (window, 5), "onset": (onset, 2),
+                "person": (person, 2), "configuration": (configuration, 2), "window": (window, 5),
+                "onset": (onset, 2),
                 "first": (first, 1)}
     if len(sys.argv) < 2 or sys.argv[1] not in commands:
         sys.stderr.write(__doc__)

@@ -82,19 +82,26 @@ inline constexpr Section kSections[capacity::kSections] = {
 // (40 -> 37, 93 -> 154), so it is an outline for a task known to point, not a default.
 inline constexpr Real kPointingFingerRadius = 0.009;  // metres
 inline constexpr Real kPointingFingerAt = 0.65;       // of the hand length
-inline constexpr Section kPointingSections[capacity::kSections] = {
-    {Segment::kForearm, 0.0, RadiusRule::kTimesR1, 1.0},
-    {Segment::kForearm, 0.5, RadiusRule::kTimesR1, kR2PerR1},
-    {Segment::kForearm, 0.9, RadiusRule::kTimesR1, kR3PerR1},
-    {Segment::kHand, 0.0, RadiusRule::kTimesR4, 1.0},
-    {Segment::kHand, 0.55, RadiusRule::kTimesR4, kR5PerR4},
-    {Segment::kHand, kPointingFingerAt, RadiusRule::kMetres, kPointingFingerRadius},
-    {Segment::kHand, 1.0, RadiusRule::kMetres, 0.0},
+// The paper's r6 section, the one the finger replaces: the last before the fingertip.
+inline constexpr int kFingerSection = capacity::kSections - 2;
+static_assert(kSections[kFingerSection].rule == RadiusRule::kMetres && kSections[kFingerSection].factor == kR6,
+              "the finger replaces r6");
+
+// The paper's table with the finger in place of r6, so that the sections they share stay one.
+struct SectionTable {
+  Section sections[capacity::kSections];
 };
+constexpr SectionTable pointing_sections() {
+  SectionTable table{};
+  for (int i = 0; i < capacity::kSections; ++i) table.sections[i] = kSections[i];
+  table.sections[kFingerSection] = {Segment::kHand, kPointingFingerAt, RadiusRule::kMetres, kPointingFingerRadius};
+  return table;
+}
+inline constexpr SectionTable kPointingSections = pointing_sections();
 
 // The cross-sections of an outline.
 constexpr const Section* sections_of(HandOutline outline) {
-  return outline == HandOutline::kPointing ? kPointingSections : kSections;
+  return outline == HandOutline::kPointing ? kPointingSections.sections : kSections;
 }
 
 // Sections with a radius (all but the fingertip): each gives one outline point on either side.
