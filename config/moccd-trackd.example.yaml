@@ -66,7 +66,7 @@ tracker:
   coast_frames: 2              # frames the filters coast on predictions before re-initialising
   reinitialisation: last_good  # last_good | coarse_pose
   nominal_fps: 25              # frame interval assumed when timestamps are missing or out of order
-  # prior_sigma:   [0.03, 0.03, 0.03, 0.12, 0.12, 0.12, 0.12, 0.006, 0.006]
+  # prior_sigma:   [0.0177778, 0.0177778, 0.0177778, 0.0533333, 0.0533333, 0.0533333, 0.0533333, 0.006, 0.006]
   # initial_sigma: [0.05, 0.05, 0.05, 0.2, 0.2, 0.2, 0.2, 0.008, 0.008]
   moccd:                       # any field of moccd_params.hpp by its name; defaults otherwise
     hand_outline: paper        # paper (flat hand, fingers together) | pointing (a task that points)

@@ -79,6 +79,15 @@ constexpr PhiGroups spectral_density(const PhiGroups& rate_of_change, Real dt) {
           rate_of_change.angle * rate_of_change.angle * dt,
           rate_of_change.radius * rate_of_change.radius * dt};
 }
+// The slowest frame rate the defaults are meant for (15 to 30 fps, above): where a prediction one
+// frame ahead is off the most.
+inline constexpr Real kSlowestFrameInterval = 1.0 / 15.0;  // s
+// How far the limb may lie from a velocity model's prediction one frame ahead: a dt^2 / 2 when it
+// accelerates as in a reversal (kAcceleration), 1.8 cm and 0.053 rad at the slowest rate. The
+// radii do not move with the limb; their best fit shifts with pose and clothing, by some 6 mm.
+inline constexpr PhiGroups kPredictionSpread{
+    0.5 * kAcceleration.position * kSlowestFrameInterval * kSlowestFrameInterval,
+    0.5 * kAcceleration.angle * kSlowestFrameInterval * kSlowestFrameInterval, 0.006};
 }  // namespace kinematic_defaults
 
 struct KinematicNoise {

@@ -39,10 +39,13 @@ struct TrackerConfig {
   WtaParameters wta;
 
   // The constant prior covariance of every MOCCD around its filter's prediction (paper: "assumed
-  // to be a constant matrix"). Its spread is the distance a frame's motion may take the limb from
-  // the prediction: 3 cm on p1 and 0.12 rad on the angles is a forearm at 1 to 2 m/s and a few
-  // rad/s between two frames at 25 to 30 fps; 6 mm on the radii.
-  Phi prior_sigma = (Phi() << 0.03, 0.03, 0.03, 0.12, 0.12, 0.12, 0.12, 0.006, 0.006).finished();
+  // to be a constant matrix"). Its spread is how far the limb may lie from a prediction, not how
+  // far it moves in a frame: the velocity model's error one frame ahead at the slowest frame rate
+  // (kinematic_defaults::kPredictionSpread: 1.8 cm, 0.053 rad, 6 mm). A spread of a whole frame's
+  // motion (3 cm and 0.12 rad, the value before) lets the fits slide where the images do not hold
+  // them: on the rendered suites it left 40 % more frames tracking while more than 12 cm off
+  // (docs/moccd.md, "The MOCCD's prior").
+  Phi prior_sigma = per_parameter(kinematic_defaults::kPredictionSpread);
 
   // Uncertainty of the initial pose and of a re-initialisation: a coarse pose is off by a few cm
   // and degrees (the sequence format's `init`), so the first fit gets a wider window.

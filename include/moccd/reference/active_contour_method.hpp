@@ -97,7 +97,7 @@ struct ActiveContourParams {
 
   // WTA criterion (ii) and the filters' initial uncertainty: the MOCCD tracker's prior_sigma and
   // initial_sigma (TrackerConfig), the same framework.
-  Phi prediction_sigma = (Phi() << 0.03, 0.03, 0.03, 0.12, 0.12, 0.12, 0.12, 0.006, 0.006).finished();
+  Phi prediction_sigma = per_parameter(kinematic_defaults::kPredictionSpread);
   Phi initial_sigma = (Phi() << 0.05, 0.05, 0.05, 0.2, 0.2, 0.2, 0.2, 0.008, 0.008).finished();
 
   Real nominal_frame_interval = 1.0 / 25.0;  // s, when timestamps are missing or not increasing
