@@ -77,9 +77,10 @@ inline constexpr Section kSections[capacity::kSections] = {
 // tip back onto the palm by tilting the hand (docs/moccd.md). Here the folded fingers end a little
 // past the knuckles, and the section at 0.65 of the hand is the index finger alone: about 1.8 cm
 // across (adult index finger breadth at the proximal phalanx), so 0.9 cm; its cone runs to the
-// fingertip p3. Measured on the rendered ranking suite, pointing hands: pairs under 12 cm 29 -> 39
-// of 48, frames valid while more than 12 cm off 221 -> 111; flat outstretched hands get worse
-// (40 -> 37, 93 -> 154), so it is an outline for a task known to point, not a default.
+// fingertip p3. Measured on the rendered ranking suite, pointing hands: pairs under 12 cm 35 -> 39
+// of 48, frames valid while more than 12 cm off 173 -> 176 (29 -> 39 and 221 -> 111 with the wider
+// prior of before ec4b4ee); flat outstretched hands get worse (41 -> 40, 70 -> 117), so it is an
+// outline for a task known to point, not a default.
 inline constexpr Real kPointingFingerRadius = 0.009;  // metres
 inline constexpr Real kPointingFingerAt = 0.65;       // of the hand length
 // The paper's r6 section, the one the finger replaces: the last before the fingertip.

@@ -7,11 +7,12 @@
 #
 # Limits, with what the suite's run measured on it (moccd-eval --trace; the means are those of
 # docs/results.md): no frame lost (0 of 120); the wrist within 8 cm in every frame (at most
-# 5.1 cm); the mean error good, under 6 cm, for elbow and wrist (3.7 and 3.0 cm). The fingertip
-# is printed, not checked: its error is the hand's tilt in depth, which the images barely fix; on
-# another scene of the same motion (the one a clang-built renderer drew before its random draws
-# were ordered, docs/reliability.md, "Determinism") elbow and wrist were 4.3 and 2.8 cm off, no
-# frame lost, the wrist at most 4.2 cm, the fingertip 15.5 cm. s01_screw_fist, the striped
+# 3.8 cm); the mean error good, under 6 cm, for elbow and wrist (3.7 and 2.7 cm). The fingertip
+# is printed, not checked: its error is the hand's tilt in depth, which the images barely fix
+# (5.7 cm here; 8.7 cm with the wider prior of before ec4b4ee); on another scene of the same
+# motion (the one a clang-built renderer drew before its random draws were ordered,
+# docs/reliability.md, "Determinism"; measured with that wider prior) elbow and wrist were 4.3 and
+# 2.8 cm off, no frame lost, the wrist at most 4.2 cm, the fingertip 15.5 cm. s01_screw_fist, the striped
 # sleeve, is not tracked by the MOCCD's side model at all (docs/results-why.md, issue 7).
 # Usage: screw_tracking.sh MOCCD_RENDER MOCCD_EVAL
 set -uo pipefail
