@@ -265,11 +265,22 @@ def main():
           f"| {'yes' if med[0] <= 5e-3 else f'no, {med[0] / 5e-3:.1f} times the target'} |")
     if slopes:
         m = slopes["fastest"]
-        w(f"| <= 10 ns per pixel per iteration inside the MOCCD | {fmt_ns(m)} a window pixel for one more "
-          f"iteration (slope of the fits with 1, 2 and 4 iterations against their window pixels, fastest "
-          f"repetitions; over the medians {fmt_ns(slopes['median'])}); the whole default fit, everything "
-          f"included: {fmt_spread(whole_fit_px, fmt_ns)} a window pixel of an evaluation "
-          f"| {'yes' if m <= 10e-9 else f'no, {m / 10e-9:.1f} times the target'} |")
+        # A fit with more iterations that took less time says the run was disturbed (or the fits
+        # differ in more than their pixels): the slope then measures nothing, and the target is
+        # not shown met.
+        if m > 0 and slopes["median"] > 0:
+            verdict = 'yes' if m <= 10e-9 else f'no, {m / 10e-9:.1f} times the target'
+            measured = (f"{fmt_ns(m)} a window pixel for one more iteration (slope of the fits with 1, 2 "
+                        f"and 4 iterations against their window pixels, fastest repetitions; over the "
+                        f"medians {fmt_ns(slopes['median'])})")
+        else:
+            verdict = 'not measured in this run'
+            measured = (f"no figure: the slope of the fits with 1, 2 and 4 iterations against their window "
+                        f"pixels came out {fmt_ns(m)} (fastest repetitions; medians {fmt_ns(slopes['median'])}), "
+                        f"so a fit with more iterations took less time and the slope measures nothing")
+        w(f"| <= 10 ns per pixel per iteration inside the MOCCD | {measured}; the whole default fit, "
+          f"everything included: {fmt_spread(whole_fit_px, fmt_ns)} a window pixel of an evaluation "
+          f"| {verdict} |")
     if long_run:
         over = int(long_run.get("wall_frames_over_3x_median", "-1"))
         w(f"| no frame over 3 times the median in a long run | {long_run.get('frames')} frames: "
