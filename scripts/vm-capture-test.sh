@@ -291,6 +291,25 @@ wait_tracked() {  # LOG PID COUNT SECONDS
     sleep 0.1; n=$((n + 1))
   done
 }
+# wait_complete LOG PID COUNT SECONDS: COUNT tracked frames since the daemon's count of
+# incomplete sets last rose, that is every camera back for that long. A camera's return takes
+# as long as its reopening, which on the emulated CPU beside a host compile took from under one
+# to more than two seconds; a fixed number of frames after the fault raced it.
+incomplete() { sed -n 's/.* incomplete=\([0-9]*\) .*/\1/p' "$1" | tail -n 1; }
+wait_complete() {
+  n=0
+  last=$(incomplete "$1")
+  mark=$(tracked "$1")
+  while :; do
+    i=$(incomplete "$1")
+    t=$(tracked "$1")
+    if [ "${i:-0}" != "${last:-0}" ]; then last=$i; mark=$t; fi
+    [ $((${t:-0} - ${mark:-0})) -lt "$3" ] || return 0
+    kill -0 "$2" 2> /dev/null || return 1
+    [ $n -lt $(($4 * 10)) ] || return 1
+    sleep 0.1; n=$((n + 1))
+  done
+}
 alerts() { sed -n 's/.* alerts=\([0-9]*\) .*/\1/p' "$1" | tail -n 1; }
 wait_alerts() {  # LOG PID COUNT SECONDS
   n=0
@@ -330,6 +349,8 @@ run_trackd() {
     fault_at=$(tracked /tmp/$label.log)
     wait_tracked /tmp/$label.log $pid $((fault_at + frames)) 60 ||
       echo "$label: not $frames frames after the fault within 60 s"
+    wait_complete /tmp/$label.log $pid $frames 60 ||
+      echo "$label: not $frames complete sets after the fault within 60 s"
     echo "$label fault_at_tracked=$fault_at"
   fi
   t_stop=$(cut -d' ' -f1 /proc/uptime)
