@@ -43,8 +43,8 @@ struct TrackerConfig {
   // far it moves in a frame: the velocity model's error one frame ahead at the slowest frame rate
   // (kinematic_defaults::kPredictionSpread: 1.8 cm, 0.053 rad, 6 mm). A spread of a whole frame's
   // motion (3 cm and 0.12 rad, the value before) lets the fits slide where the images do not hold
-  // them: on the rendered suites it left 40 % more frames tracking while more than 12 cm off
-  // (docs/moccd.md, "The MOCCD's prior").
+  // them: on the rendered suites it left 1.5 to 2.4 times the frames tracking while more than
+  // 12 cm off (331 / 66 / 121 against 220 / 27 / 71; docs/moccd.md, "The MOCCD's prior").
   Phi prior_sigma = per_parameter(kinematic_defaults::kPredictionSpread);
 
   // Uncertainty of the initial pose and of a re-initialisation: a coarse pose is off by a few cm
