@@ -16,6 +16,8 @@ v4l2:
   fps: 30               # frame interval requested from every camera
   # pairing_tolerance_ms: 2     # frames of one set lie within this of each other (default: half
                                 # the frame interval; set it for cameras on a common trigger)
+  # eof_offset_ms: 0            # devices that stamp the end of the frame: exposure plus readout,
+                                # taken off those stamps for the start of exposure (latency)
 
 libcamera:
   cameras: [any, any, any]   # libcamera camera ids in rig order ('cam --list' shows them);

@@ -232,6 +232,7 @@ v4l2:
   width: 320
   height: 180
   fps: 5          # vivid runs free: at 5 fps its streams' phases lie well within half a period
+  eof_offset_ms: 180   # vivid stamps the end of frame 9/10 of a period after the fill (its exposure)
 YAML
 } > "$rootfs/trackd/v4l2.yaml"
 # vimc through libcamera: one 600x480 camera (libcamera 0.0.3 lists one), its own one-camera rig.
@@ -280,46 +281,38 @@ run_vivid 2 v4l2-multi --multiplanar
 stage v4l2-multi
 # The daemon as on the board (hal v4l2, single-planar vivid), its stream verified by moccd-recv;
 # half-way camera 1 is unplugged (vivid's Disconnect) and must come back while the daemon runs.
-tracked() { sed -n 's/.* tracked=\([0-9]*\) .*/\1/p' "$1" | tail -n 1; }
-wait_tracked() {  # LOG PID COUNT SECONDS
+# The daemon's status lines (every 200 ms) carry its counters; count NAME LOG is the last one.
+count() { sed -n "s/.* $1=\([0-9]*\) .*/\1/p" "$2" | tail -n 1; }
+tracked() { count tracked "$1"; }
+alerts() { count alerts "$1"; }
+# wait_for TEST LOG PID SECONDS: polls the shell function TEST (given LOG) until it succeeds;
+# fails when the daemon has exited or the time is up.
+wait_for() {
   n=0
-  while :; do
-    t=$(tracked "$1")
-    [ "${t:-0}" -lt "$3" ] || return 0
-    kill -0 "$2" 2> /dev/null || return 1
+  until "$1" "$2"; do
+    kill -0 "$3" 2> /dev/null || return 1
     [ $n -lt $(($4 * 10)) ] || return 1
     sleep 0.1; n=$((n + 1))
   done
 }
+# wait_count NAME LOG PID COUNT SECONDS: the counter NAME reaches COUNT.
+wait_count() {
+  want_name=$1; want_count=$4
+  wait_for count_reached "$2" "$3" "$5"
+}
+count_reached() { c=$(count $want_name "$1"); [ "${c:-0}" -ge "$want_count" ]; }
 # wait_complete LOG PID COUNT SECONDS: COUNT tracked frames since the daemon's count of
 # incomplete sets last rose, that is every camera back for that long. A camera's return takes
 # as long as its reopening, which on the emulated CPU beside a host compile took from under one
 # to more than two seconds; a fixed number of frames after the fault raced it.
-incomplete() { sed -n 's/.* incomplete=\([0-9]*\) .*/\1/p' "$1" | tail -n 1; }
 wait_complete() {
-  n=0
-  last=$(incomplete "$1")
-  mark=$(tracked "$1")
-  while :; do
-    i=$(incomplete "$1")
-    t=$(tracked "$1")
-    if [ "${i:-0}" != "${last:-0}" ]; then last=$i; mark=$t; fi
-    [ $((${t:-0} - ${mark:-0})) -lt "$3" ] || return 0
-    kill -0 "$2" 2> /dev/null || return 1
-    [ $n -lt $(($4 * 10)) ] || return 1
-    sleep 0.1; n=$((n + 1))
-  done
+  last=$(count incomplete "$1"); mark=$(tracked "$1"); want_count=$3
+  wait_for complete_for "$1" "$2" "$4"
 }
-alerts() { sed -n 's/.* alerts=\([0-9]*\) .*/\1/p' "$1" | tail -n 1; }
-wait_alerts() {  # LOG PID COUNT SECONDS
-  n=0
-  while :; do
-    a=$(alerts "$1")
-    [ "${a:-0}" -lt "$3" ] || return 0
-    kill -0 "$2" 2> /dev/null || return 1
-    [ $n -lt $(($4 * 10)) ] || return 1
-    sleep 0.1; n=$((n + 1))
-  done
+complete_for() {
+  i=$(count incomplete "$1"); t=$(tracked "$1")
+  if [ "${i:-0}" != "${last:-0}" ]; then last=$i; mark=$t; fi
+  [ $((${t:-0} - ${mark:-0})) -ge "$want_count" ]
 }
 # run_trackd LABEL CONFIG FRAMES [FAULT]: FRAMES tracked frames, then the fault: either
 # DEVICE CONTROL VALUE (a vivid control; FRAMES more frames must follow) or unbind FILE VALUE (the
@@ -334,20 +327,20 @@ run_trackd() {
   t0=$(cut -d' ' -f1 /proc/uptime)
   /moccd-trackd --config $config 2> /tmp/$label.log &
   pid=$!
-  wait_tracked /tmp/$label.log $pid $frames 60 || echo "$label: not $frames frames within 60 s"
+  wait_count tracked /tmp/$label.log $pid $frames 60 || echo "$label: not $frames frames within 60 s"
   if [ "${1:-}" = unbind ]; then
     alerts_before=$(alerts /tmp/$label.log)
     fault_at=$(tracked /tmp/$label.log)
     echo "$3" > "$2"
     t_fault=$(cut -d' ' -f1 /proc/uptime)
-    wait_alerts /tmp/$label.log $pid $((${alerts_before:-0} + 1)) 30 ||
+    wait_count alerts /tmp/$label.log $pid $((${alerts_before:-0} + 1)) 30 ||
       echo "$label: no alert within 30 s of the removal"
     echo "$label fault_at_tracked=$fault_at alert_after_s=$(echo "$t_fault $(cut -d' ' -f1 /proc/uptime)" |
       awk '{printf "%.1f", $2 - $1}')"
   elif [ $# -gt 0 ]; then
     /moccd-capture-check control "$@" | sed "s/^/$label fault: /"
     fault_at=$(tracked /tmp/$label.log)
-    wait_tracked /tmp/$label.log $pid $((fault_at + frames)) 60 ||
+    wait_count tracked /tmp/$label.log $pid $((fault_at + frames)) 60 ||
       echo "$label: not $frames frames after the fault within 60 s"
     wait_complete /tmp/$label.log $pid $frames 60 ||
       echo "$label: not $frames complete sets after the fault within 60 s"
@@ -445,7 +438,8 @@ if tr -d '\r' < "$log" | grep -q "^MOCCD_VM_RESULT insmod"; then status=1; fi
 # frame, state, pose_valid, alert, confirmation, camera_mask, cameras_used): exit 0 on SIGTERM, at
 # least FRAMES tracked (twice that with a fault), every datagram verified, gap-free and counted
 # (poses + alerts + the shutdown datagram), no valid pose on vivid's test pattern, the shutdown
-# datagram last; with a fault a camera_lost alert, then sets with every camera again.
+# datagram last; no capture stamp later than its acquisition and the latency within the stall
+# timeout; with a fault a camera_lost alert, then sets with every camera again.
 console_text=$(tr -d '\r' < "$log")
 field() { { grep -o " $2=[0-9]*" <<< "$1" || true; } | head -n 1 | cut -d= -f2; }
 check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT (0 none, 1 a camera lost and back, 2 lost for good)
@@ -480,6 +474,11 @@ check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT (0 none, 1 a camera lost and 
   [ "$rows" = "$accepted" ] || problems+=("csv rows $rows != accepted $accepted")
   [ "$valid" = 0 ] || problems+=("$valid valid poses on a test pattern")
   [ "$(tail -n 1 <<< "$csv" | cut -d, -f5)" = shutdown ] || problems+=("last datagram not shutdown")
+  # Capture stamps on this machine's clock, none after the frame was acquired (for vivid: with its
+  # end-of-frame offset taken off), and a latency within the stall timeout, never wrapped.
+  [ "$(field "$summary" stamps_ahead)" = 0 ] ||
+    problems+=("$(field "$summary" stamps_ahead) capture stamps later than their acquisition")
+  [ "$(field "$summary" max)" -lt 5000 ] 2> /dev/null || problems+=("latency max $(field "$summary" max) ms")
   if [ "$fault" = 1 ]; then
     awk -F, -v full="$full_mask" '
       $5 == "camera_lost" { lost = NR }

@@ -92,7 +92,7 @@ void read_config(ConfigReader& r, const YAML::Node& root, DaemonConfig& c) {
     if (const YAML::Node list = f["faults"]) read_faults(r, list, c.faults);
   }
   if (const YAML::Node v = root["v4l2"]) {
-    r.known_keys(v, "v4l2", {"devices", "width", "height", "fps", "pairing_tolerance_ms"});
+    r.known_keys(v, "v4l2", {"devices", "width", "height", "fps", "pairing_tolerance_ms", "eof_offset_ms"});
     if (const YAML::Node d = v["devices"]) {
       if (!d.IsSequence() || d.size() < 1 || d.size() > static_cast<std::size_t>(capacity::kMaxCameras))
         r.fail("v4l2.devices", "must be a list of 1 to 3 device paths");
@@ -112,6 +112,10 @@ void read_config(ConfigReader& r, const YAML::Node& root, DaemonConfig& c) {
       c.v4l2.interval_denominator = static_cast<std::uint32_t>(r.integer(v["fps"], "v4l2.fps", 1, 240));
     }
     if (v["pairing_tolerance_ms"]) c.v4l2.tolerance_ns = read_pairing_tolerance_ns(r, v, "v4l2");
+    if (v["eof_offset_ms"]) {
+      const double ms = r.real(v["eof_offset_ms"], "v4l2.eof_offset_ms", 0, 10000);
+      c.v4l2.eof_to_start_of_exposure_ns = static_cast<std::uint64_t>(ms * 1e6 + 0.5);
+    }
   }
   if (const YAML::Node l = root["libcamera"]) {
     r.known_keys(l, "libcamera", {"cameras", "width", "height", "fps", "pairing_tolerance_ms"});

@@ -240,7 +240,12 @@ void Pipeline::track(const hal::FrameSet& set, std::uint64_t acquired_ns, PoseIt
     tracker_.conclude(set.frame_index, timestamp_ns, images, out);
   }
   to_datagram(out, item.pose);
-  item.start_ns = live_timestamps_ ? set.timestamp_ns : acquired_ns;
+  // A capture cannot end after the daemon acquired it: a stamp later than that says the camera's
+  // clock or its end-of-frame offset (v4l2.eof_offset_ms) is wrong. Such a frame's latency is
+  // taken from acquisition, and the frame counted, rather than wrapping below zero.
+  const bool stamp_usable = live_timestamps_ && set.timestamp_ns <= acquired_ns;
+  if (live_timestamps_ && !stamp_usable) stamps_ahead_.fetch_add(1, std::memory_order_relaxed);
+  item.start_ns = stamp_usable ? set.timestamp_ns : acquired_ns;
   item.end = false;
 }
 
@@ -352,6 +357,7 @@ PipelineSnapshot Pipeline::snapshot() const {
   s.skewed_images = skewed_images_.load(std::memory_order_relaxed);
   s.unstructured_images = unstructured_images_.load(std::memory_order_relaxed);
   s.source_dropped = source_dropped_.load(std::memory_order_relaxed);
+  s.stamps_ahead = stamps_ahead_.load(std::memory_order_relaxed);
   s.capture_errors = capture_errors_.load(std::memory_order_relaxed);
   s.poses_published = poses_published_.load(std::memory_order_relaxed);
   s.alerts_sent = alerts_sent_.load(std::memory_order_relaxed);
@@ -377,9 +383,9 @@ void Pipeline::format_status(char* out, std::size_t size) const {
   if (n < 0 || static_cast<std::size_t>(n) >= size) return;
   std::snprintf(out + n, size - static_cast<std::size_t>(n),
                 " state=%s published=%" PRIu64 " alerts=%" PRIu64 " send_failures=%" PRIu64
-                " latency_ms p50=%.2f p99=%.2f max=%.2f",
+                " latency_ms p50=%.2f p99=%.2f max=%.2f stamps_ahead=%" PRIu64,
                 kStates[s.state > 2 ? 2 : s.state], s.poses_published, s.alerts_sent, s.send_failures,
-                s.latency.median_ms, s.latency.p99_ms, s.latency.max_ms);
+                s.latency.median_ms, s.latency.p99_ms, s.latency.max_ms, s.stamps_ahead);
 }
 
 }  // namespace daemon

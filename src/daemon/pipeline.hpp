@@ -44,6 +44,7 @@ struct PipelineSnapshot {
   std::uint64_t skewed_images = 0;    // ... because they were stamped apart from the others
   std::uint64_t unstructured_images = 0;  // ... because they had no spatial structure
   std::uint64_t source_dropped = 0;   // frames the source itself lost (CaptureStats)
+  std::uint64_t stamps_ahead = 0;     // live sets stamped later than acquired (latency from acquisition)
   std::uint64_t capture_errors = 0;
   std::uint64_t poses_published = 0;  // datagrams with a tracking result
   std::uint64_t alerts_sent = 0;      // datagrams saying lost because of a stall or a camera
@@ -166,8 +167,9 @@ class Pipeline {
 
   // Counters (see PipelineSnapshot).
   std::atomic<std::uint64_t> frames_captured_{0}, frames_dropped_{0}, frames_tracked_{0},
-      incomplete_sets_{0}, frozen_images_{0}, skewed_images_{0}, unstructured_images_{0}, source_dropped_{0}, capture_errors_{0}, poses_published_{0},
-      alerts_sent_{0}, pose_ring_drops_{0}, send_failures_{0}, sequence_{0};
+      incomplete_sets_{0}, frozen_images_{0}, skewed_images_{0}, unstructured_images_{0}, source_dropped_{0},
+      stamps_ahead_{0}, capture_errors_{0}, poses_published_{0}, alerts_sent_{0}, pose_ring_drops_{0},
+      send_failures_{0}, sequence_{0};
   std::atomic<std::uint8_t> state_{2};
   LatencyHistogram latency_;
 

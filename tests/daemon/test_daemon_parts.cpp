@@ -226,6 +226,19 @@ TEST(DaemonConfig, APairingToleranceFromTheConfigSetsTheScreen) {
   STRCMP_CONTAINS("libcamera.pairing_tolerance_ms", error.c_str());
 }
 
+// A device that stamps the end of the frame: the config gives exposure plus readout, which the
+// V4L2 backend takes off those stamps. Negative or unreadable offsets are refused by name.
+TEST(DaemonConfig, AnEndOfFrameOffsetReachesTheV4l2Backend) {
+  CHECK_TEXT(ok(load_text("version: 1\nv4l2:\n  eof_offset_ms: 33.3\n", config, error)), error.c_str());
+  UNSIGNED_LONGLONGS_EQUAL(33300000, config.v4l2.eof_to_start_of_exposure_ns);
+  // Without the key, end-of-frame stamps are kept as they come: the offset is the sensor's.
+  UNSIGNED_LONGLONGS_EQUAL(0, DaemonConfig{}.v4l2.eof_to_start_of_exposure_ns);
+  CHECK(!ok(load_text("version: 1\nv4l2:\n  eof_offset_ms: -1\n", config, error)));
+  STRCMP_CONTAINS("v4l2.eof_offset_ms", error.c_str());
+  CHECK(!ok(load_text("version: 1\nv4l2:\n  eof_offset_ms: late\n", config, error)));
+  STRCMP_CONTAINS("v4l2.eof_offset_ms", error.c_str());
+}
+
 // An explicit health.max_skew_ms tighter than the pairing would leave a camera that reconnects
 // out of phase out for good: refused, saying so. As wide as the pairing or wider is allowed.
 TEST(DaemonConfig, AMaxSkewTighterThanThePairingIsRefused) {

@@ -199,17 +199,49 @@ class SilentAfter : public hal::CaptureSource {
   Message error_;
 };
 
+// A source that stamps each set as a live camera would, on this machine's CLOCK_MONOTONIC at the
+// moment it is acquired, moved by offset_ns: behind (a real exposure) or ahead (a camera whose
+// clock, or whose end-of-frame offset, is wrong).
+class Restamped : public hal::CaptureSource {
+ public:
+  Restamped(hal::CaptureSource& inner, std::int64_t offset_ns) : inner_(inner), offset_ns_(offset_ns) {}
+  int camera_count() const override { return inner_.camera_count(); }
+  Status start() override { return inner_.start(); }
+  Status acquire(const hal::FrameSet** frames, int timeout_ms) override {
+    const Status status = inner_.acquire(frames, timeout_ms);
+    if (ok(status) && *frames != nullptr) {
+      // The set lives in the file HAL's own (mutable) pool; only the interface hands it out const.
+      hal::FrameSet& set = const_cast<hal::FrameSet&>(**frames);
+      set.timestamp_ns = static_cast<std::uint64_t>(static_cast<std::int64_t>(monotonic_ns()) + offset_ns_);
+      for (int c = 0; c < set.camera_count; ++c) set.cameras[c].timestamp_ns = set.timestamp_ns;
+    }
+    return status;
+  }
+  void release(const hal::FrameSet* frames) override { inner_.release(frames); }
+  void stop() override { inner_.stop(); }
+  const Message& last_error() const override { return inner_.last_error(); }
+  std::uint64_t pairing_tolerance_ns() const override { return inner_.pairing_tolerance_ns(); }
+  hal::CaptureStats stats() const override { return inner_.stats(); }
+
+ private:
+  hal::CaptureSource& inner_;
+  std::int64_t offset_ns_;
+};
+
 struct Fixture {
   std::string dir;
   std::unique_ptr<DaemonConfig> config{new DaemonConfig};
   std::unique_ptr<hal::FileCapture> source;
   std::unique_ptr<SilentAfter> silent;
+  std::unique_ptr<Restamped> restamped;
   // make_unique's new, not the one CppUTest's leak macros rewrite (malloc based): the Pipeline is
   // over-aligned and needs the aligned operator new that its delete pairs with.
   std::unique_ptr<Pipeline> pipeline = std::make_unique<Pipeline>();
   Controller controller;
   Message error;
   int passes = 1;  // > 1: the replay loops over the sequence this many times
+  bool live = false;             // stamped as a live camera (Restamped), latency from capture
+  std::int64_t stamp_offset_ns = 0;  // of the live stamps from the moment of acquisition
 
   // silent_after >= 0: the source goes silent after that many sets; camera_timeout: and reports
   // that as a per-camera timeout once.
@@ -233,7 +265,11 @@ struct Fixture {
       silent.reset(new SilentAfter(*source, silent_after, camera_timeout));
       input = silent.get();
     }
-    CHECK_TEXT(ok(pipeline->init(*config, *input, false, source->rig(), source->sequence().person,
+    if (live) {
+      restamped.reset(new Restamped(*input, stamp_offset_ns));
+      input = restamped.get();
+    }
+    CHECK_TEXT(ok(pipeline->init(*config, *input, live, source->rig(), source->sequence().person,
                                  source->sequence().init, test_key(), 77, error)),
                error.c_str());
   }
@@ -356,6 +392,39 @@ TEST(DaemonPipeline, EveryFrameInOrderAndNoHeapInTheSteadyState) {
   CHECK(s.latency.median_ms > 0);
   CHECK(s.latency.median_ms <= s.latency.p99_ms);
   CHECK(s.latency.p99_ms <= s.latency.max_ms);
+}
+
+// Live timestamps: the latency runs from capture. A camera 30 ms behind adds its 30 ms; a camera
+// stamping a second ahead of this machine (a wrong clock or end-of-frame offset) must not wrap
+// the unsigned latency to 2^64 ns: those frames are counted and measured from acquisition.
+TEST(DaemonPipeline, LiveLatencyRunsFromCaptureAndAStampAheadIsCountedNotWrapped) {
+  for (const std::int64_t offset_ms : {-30, 1000}) {
+    Fixture fx;
+    fx.live = true;
+    fx.stamp_offset_ns = offset_ms * 1000000;
+    fx.init(offset_ms < 0 ? "behind" : "ahead", Pacing::kLockstep, false);
+    CHECK_TEXT(ok(fx.pipeline->start(fx.error)), fx.error.c_str());
+    while (!fx.pipeline->finished()) {
+      fx.controller.drain();
+      sleep_ms(1);
+    }
+    fx.pipeline->join();
+    const PipelineSnapshot s = fx.pipeline->snapshot();
+    UNSIGNED_LONGLONGS_EQUAL(kFrames, s.latency.count);
+    if (offset_ms < 0) {
+      UNSIGNED_LONGLONGS_EQUAL(0, s.stamps_ahead);
+      CHECK(s.latency.median_ms >= 30.0);
+    } else {
+      UNSIGNED_LONGLONGS_EQUAL(kFrames, s.stamps_ahead);
+      CHECK(s.latency.median_ms > 0);
+    }
+    // The camera's lag plus a second of slack for a loaded machine; a wrapped one is 1.8e13 ms.
+    const double bound_ms = (offset_ms < 0 ? -offset_ms : 0) + 1000.0;
+    CHECK_TEXT(s.latency.max_ms < bound_ms, std::to_string(s.latency.max_ms).c_str());
+    char line[512];
+    fx.pipeline->format_status(line, sizeof line);
+    STRCMP_CONTAINS((" stamps_ahead=" + std::to_string(s.stamps_ahead)).c_str(), line);
+  }
 }
 
 TEST(DaemonPipeline, ServiceLoopKeepsTheWatchdogFedAndStopsOnRequest) {
