@@ -69,6 +69,8 @@ tracker:
   reinitialisation: last_good  # last_good | coarse_pose
   nominal_fps: 25              # frame interval assumed when timestamps are missing or out of order
   # prior_sigma:   [0.0177778, 0.0177778, 0.0177778, 0.0533333, 0.0533333, 0.0533333, 0.0533333, 0.006, 0.006]
+  # prior_fps: 15              # the rate prior_sigma holds at; faster frames narrow it by (15 / fps)^2
+                               # (position and angles), slower ones keep it; 0: constant
   # initial_sigma: [0.05, 0.05, 0.05, 0.2, 0.2, 0.2, 0.2, 0.008, 0.008]
   moccd:                       # any field of moccd_params.hpp by its name; defaults otherwise
     hand_outline: paper        # paper (flat hand, fingers together) | pointing (a task that points)

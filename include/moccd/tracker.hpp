@@ -38,14 +38,24 @@ struct TrackerConfig {
   KinematicNoise noise;
   WtaParameters wta;
 
-  // The constant prior covariance of every MOCCD around its filter's prediction (paper: "assumed
-  // to be a constant matrix"). Its spread is how far the limb may lie from a prediction, not how
+  // The prior covariance of every MOCCD around its filter's prediction (paper: "assumed to be a
+  // constant matrix"; constant here at a given frame rate, below). Its spread is how far the limb
+  // may lie from a prediction, not how
   // far it moves in a frame: the velocity model's error one frame ahead at the slowest frame rate
   // (kinematic_defaults::kPredictionSpread: 1.8 cm, 0.053 rad, 6 mm). A spread of a whole frame's
   // motion (3 cm and 0.12 rad, the value before) lets the fits slide where the images do not hold
   // them: on the rendered suites it left 1.5 to 2.4 times the frames tracking while more than
   // 12 cm off (331 / 66 / 121 against 220 / 27 / 71; docs/moccd.md, "The MOCCD's prior").
   Phi prior_sigma = per_parameter(kinematic_defaults::kPredictionSpread);
+  // The frame interval prior_sigma holds at. A prediction dt ahead is off by a dt^2 / 2, so at a
+  // shorter interval the position and angle parts narrow with (dt / prior_frame_interval)^2, frame
+  // by frame from the timestamps (the radii do not move with the limb). They never widen past
+  // prior_sigma: a wider prior was measured to let the fits slide (docs/moccd.md), so after a
+  // dropped frame the bank relies on coasting instead. On the ranking suite rendered at 30 fps the
+  // narrowed prior keeps 86.7 % of the pairs against 79.6 % with the 15 fps one and 465 frames valid
+  // while wrong against 804 (docs/moccd.md, "The prior at 30 frames per second"); at 15 fps nothing
+  // changes but the timestamps' jitter. 0: the prior stays prior_sigma, constant as in the paper.
+  Real prior_frame_interval = kinematic_defaults::kSlowestFrameInterval;
 
   // Uncertainty of the initial pose and of a re-initialisation: a coarse pose is off by a few cm
   // and degrees (the sequence format's `init`), so the first fit gets a wider window.
@@ -80,6 +90,9 @@ struct TrackerConfig {
   Real nominal_frame_interval = 1.0 / 25.0;
 };
 
+// The prior's standard deviations for a prediction dt ahead (TrackerConfig::prior_frame_interval).
+Phi prior_sigma_at(const Phi& prior_sigma, Real prior_frame_interval, Real dt);
+
 class Tracker {
  public:
   // Init only. The rig, the person's lengths and the coarse initial pose are all the tracker is
@@ -101,6 +114,7 @@ class Tracker {
   const Moccd& instance(int i) const { return moccd_[i]; }
   const KinematicFilter& filter(int i) const { return filters_[i]; }
   const Phi& start_of(int i) const { return start_[i]; }
+  const PhiCov& start_cov_of(int i) const { return start_cov_[i]; }
   const TrackerConfig& config() const { return config_; }
   const Rig& rig() const { return rig_; }
   const PersonDimensions& person() const { return person_; }
@@ -116,7 +130,6 @@ class Tracker {
   Rig rig_;
   PersonDimensions person_{};
   Phi initial_pose_ = Phi::Zero();
-  PhiCov prior_cov_ = PhiCov::Zero();
   PhiCov initial_cov_ = PhiCov::Zero();
   int enabled_cameras_ = 0;
 

@@ -33,6 +33,10 @@ Status Tracker::init(const TrackerConfig& config, const Rig& rig, const PersonDi
     error.set("tracker: the initial pose and the person's lengths must be finite and positive");
     return Status::kInvalidArgument;
   }
+  if (!std::isfinite(config.prior_frame_interval) || config.prior_frame_interval < 0) {
+    error.set("tracker: prior_frame_interval must be 0 (a constant prior) or a frame interval in seconds");
+    return Status::kInvalidArgument;
+  }
   if (!(config.prior_sigma.minCoeff() > 0) || !(config.initial_sigma.minCoeff() > 0) ||
       !config.prior_sigma.allFinite() || !config.initial_sigma.allFinite()) {
     error.set("tracker: prior_sigma and initial_sigma must be positive and finite");
@@ -61,7 +65,6 @@ Status Tracker::init(const TrackerConfig& config, const Rig& rig, const PersonDi
   person_ = person;
   initial_pose_ = initial_pose;
   wrap_phi_angles(initial_pose_);
-  prior_cov_ = config.prior_sigma.cwiseProduct(config.prior_sigma).asDiagonal();
   initial_cov_ = config.initial_sigma.cwiseProduct(config.initial_sigma).asDiagonal();
   for (int i = 0; i < config.model_count; ++i) {
     const Status s = moccd_[i].configure(config.moccd, person, error);
@@ -85,6 +88,14 @@ void Tracker::reinitialise(const Phi& pose) {
   fresh_start_ = true;
 }
 
+Phi prior_sigma_at(const Phi& prior_sigma, Real prior_frame_interval, Real dt) {
+  if (!(prior_frame_interval > 0) || !(dt < prior_frame_interval)) return prior_sigma;
+  const Real ratio = dt / prior_frame_interval;
+  Phi sigma = prior_sigma;
+  sigma.head<7>() *= ratio * ratio;  // p1 and the four angles; the radii keep theirs
+  return sigma;
+}
+
 void Tracker::predict(std::uint64_t timestamp_ns) {
   Real dt = config_.nominal_frame_interval;
   if (have_timestamp_ && timestamp_ns > last_timestamp_ns_) {
@@ -94,6 +105,8 @@ void Tracker::predict(std::uint64_t timestamp_ns) {
   frame_interval_ = dt;
   last_timestamp_ns_ = timestamp_ns;
   have_timestamp_ = true;
+  const Phi prior_sigma = prior_sigma_at(config_.prior_sigma, config_.prior_frame_interval, dt);
+  const PhiCov prior_cov = prior_sigma.cwiseProduct(prior_sigma).asDiagonal();
   for (int i = 0; i < config_.model_count; ++i) {
     if (fresh_start_) {
       // No motion is known yet: every instance starts from the pose itself, with a wide prior.
@@ -103,7 +116,7 @@ void Tracker::predict(std::uint64_t timestamp_ns) {
     }
     if (!ok(filters_[i].predict(dt))) filters_[i].reset(filters_[i].phi(), initial_cov_);
     start_[i] = filters_[i].predicted_phi();
-    start_cov_[i] = prior_cov_;
+    start_cov_[i] = prior_cov;
   }
 }
 
@@ -131,7 +144,7 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
   }
 
   // Criterion (ii), closeness to the prediction, is measured under the one covariance every
-  // instance shares (the constant prior), so that no filter wins by being more uncertain.
+  // instance shares this frame (the prior), so that no filter wins by being more uncertain.
   WtaCandidate candidates[capacity::kMaxFilters];
   Real distances[capacity::kMaxFilters];
   for (int i = 0; i < config_.model_count; ++i) {

@@ -128,7 +128,7 @@ void read_tracker_section(ConfigReader& r, const YAML::Node& node, TrackerConfig
   r.known_keys(node, "tracker",
                {"filters", "parallel_instances", "camera_mask", "tracking_confirmation",
                 "degraded_confirmation", "max_weak_seconds", "coast_frames", "reinitialisation", "nominal_fps",
-                "prior_sigma", "initial_sigma", "moccd"});
+                "prior_sigma", "prior_fps", "initial_sigma", "moccd"});
   if (const YAML::Node f = node["filters"]) {
     if (!f.IsSequence() || f.size() < 1 || f.size() > static_cast<std::size_t>(capacity::kMaxFilters))
       r.fail("tracker.filters", "must be a list of 1 to 3 of cp, cv, ca");
@@ -161,6 +161,11 @@ void read_tracker_section(ConfigReader& r, const YAML::Node& node, TrackerConfig
   }
   if (node["nominal_fps"]) t.nominal_frame_interval = 1.0 / r.real(node["nominal_fps"], "tracker.nominal_fps", 1, 1000);
   if (node["prior_sigma"]) r.phi(node["prior_sigma"], "tracker.prior_sigma", t.prior_sigma, 1e-6, 10);
+  // 0: a constant prior (the paper's); otherwise the frame rate prior_sigma holds at.
+  if (node["prior_fps"]) {
+    const double fps = r.real(node["prior_fps"], "tracker.prior_fps", 0, 1000);
+    t.prior_frame_interval = fps > 0 ? 1.0 / fps : 0;
+  }
   if (node["initial_sigma"]) r.phi(node["initial_sigma"], "tracker.initial_sigma", t.initial_sigma, 1e-6, 10);
   if (node["moccd"]) read_moccd(r, node["moccd"], t.moccd);
 }
@@ -199,6 +204,8 @@ std::vector<TrackerSetting> tracker_settings(const TrackerConfig& t) {
                              t.reinitialisation == Reinitialisation::kLastGood ? "last_good" : "coarse_pose"));
   out.push_back(number_setting("tracker.nominal_fps", 1.0 / t.nominal_frame_interval, false));
   out.push_back(text_setting("tracker.prior_sigma", phi_text(t.prior_sigma)));
+  out.push_back(number_setting("tracker.prior_fps", t.prior_frame_interval > 0 ? 1.0 / t.prior_frame_interval : 0,
+                               false));
   out.push_back(text_setting("tracker.initial_sigma", phi_text(t.initial_sigma)));
   out.push_back(text_setting("tracker.moccd.hand_outline", hand_outline_name(t.moccd.hand_outline)));
   for (const IntParam& p : kMoccdInts)

@@ -35,6 +35,7 @@ TrackerConfig off_default() {
   t.coast_frames = 4;
   t.reinitialisation = Reinitialisation::kCoarsePose;
   t.nominal_frame_interval = 1.0 / 30.0;
+  t.prior_frame_interval = 0;  // a constant prior
   t.prior_sigma[3] = 0.1;
   t.initial_sigma[8] = 0.01;
   t.moccd.samples_per_camera = 24;
@@ -117,6 +118,12 @@ TEST(EvalTrackerSettings, AssignmentsSetNestedAndTopLevelKeys) {
   CHECK(settings.config().moccd.hand_outline == HandOutline::kPointing);
   CHECK_FALSE(settings.assign("tracker.moccd.hand_outline=fist", error));
   STRCMP_CONTAINS("tracker.moccd.hand_outline: must be paper or pointing", error.c_str());
+  // The prior's rate: a frame interval in the tracker, 0 a constant prior.
+  DOUBLES_EQUAL(1.0 / 15.0, TrackerConfig{}.prior_frame_interval, 1e-15);
+  CHECK_TEXT(settings.assign("tracker.prior_fps=30", error), error.c_str());
+  DOUBLES_EQUAL(1.0 / 30.0, settings.config().prior_frame_interval, 1e-15);
+  CHECK_TEXT(settings.assign("tracker.prior_fps=0", error), error.c_str());
+  DOUBLES_EQUAL(0, settings.config().prior_frame_interval, 0);
 }
 
 TEST(EvalTrackerSettings, AssignmentsApplyOverTheFile) {
@@ -153,6 +160,7 @@ TEST(EvalTrackerSettings, AValueOutOfRangeIsNamedWithTheRange) {
   expect_refused("tracker.moccd.sigma_quantum=-0.01", "tracker.moccd.sigma_quantum: must be in [0, 0.5]");
   expect_refused("tracker.moccd.max_iterations=2.5", "tracker.moccd.max_iterations: must be an integer");
   expect_refused("tracker.filters=[cv, cv]", "tracker.filters: a model appears twice");
+  expect_refused("tracker.prior_fps=-15", "tracker.prior_fps: must be in [0, 1000]");
   const std::string path = write("tracker:\n  tracking_confirmation: 1.5\n");
   CHECK(!settings.load_file(path, error));
   STRCMP_CONTAINS("tracker.tracking_confirmation: must be in [0, 1]", error.c_str());
@@ -210,7 +218,7 @@ TEST(EvalTrackerSettings, EverySettingReadsBackAsTheSameValue) {
   settings.config() = off_default();
   const TrackerConfig& t = settings.config();
   const auto wanted = moccd::tracker_settings(t);
-  LONGS_EQUAL(10 + 1 + 8 + 26, wanted.size());  // top-level keys but parallel_instances; outline; ints; reals
+  LONGS_EQUAL(11 + 1 + 8 + 26, wanted.size());  // top-level keys but parallel_instances; outline; ints; reals
   TrackerSettings again;
   for (const TrackerSetting& s : wanted) CHECK_TEXT(again.assign(s.key + "=" + s.yaml, error), error.c_str());
   const auto got = moccd::tracker_settings(again.config());
@@ -218,5 +226,5 @@ TEST(EvalTrackerSettings, EverySettingReadsBackAsTheSameValue) {
     STRCMP_EQUAL(wanted[i].key.c_str(), got[i].key.c_str());
     STRCMP_EQUAL(wanted[i].yaml.c_str(), got[i].yaml.c_str());
   }
-  LONGS_EQUAL(17, settings.changed().size());  // every key changed above, and none else
+  LONGS_EQUAL(18, settings.changed().size());  // every key changed above, and none else
 }

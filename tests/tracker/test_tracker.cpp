@@ -2,6 +2,7 @@
 // tightening motion with reversals, loss when the images go blank, recovery when they return.
 #include <cfenv>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,39 @@ TEST(TrackerLoop, RejectsABadConfiguration) {
   TrackerConfig none;
   none.camera_mask = 0;
   CHECK_TRUE(tracker.init(none, seq.rig, seq.person, test_phi(), error) == Status::kInvalidArgument);
+  for (const Real interval : {Real(-1), std::numeric_limits<Real>::quiet_NaN(), std::numeric_limits<Real>::infinity()}) {
+    TrackerConfig bad_interval;
+    bad_interval.prior_frame_interval = interval;
+    CHECK_TRUE(tracker.init(bad_interval, seq.rig, seq.person, test_phi(), error) == Status::kInvalidArgument);
+    STRCMP_CONTAINS("prior_frame_interval", error.c_str());
+  }
+}
+
+// A prediction half the interval ahead is off by a quarter (a dt^2 / 2): the prior's position and
+// angle parts narrow so, the radii keep theirs, and nothing widens past prior_sigma.
+TEST(TrackerLoop, ThePriorNarrowsWithTheSquareOfAShorterFrameInterval) {
+  const Phi sigma = per_parameter(kinematic_defaults::kPredictionSpread);
+  const Real at15 = 1.0 / 15.0;
+  const Phi at30 = prior_sigma_at(sigma, at15, 1.0 / 30.0);
+  for (int k = 0; k < 7; ++k) DOUBLES_EQUAL(0.25 * sigma[k], at30[k], 1e-15);
+  for (int k = 7; k < kPhiDim; ++k) DOUBLES_EQUAL(sigma[k], at30[k], 0);
+  CHECK_TRUE(prior_sigma_at(sigma, at15, at15) == sigma);
+  CHECK_TRUE(prior_sigma_at(sigma, at15, 2 * at15) == sigma);  // a dropped frame: not wider
+  CHECK_TRUE(prior_sigma_at(sigma, 0, 1.0 / 30.0) == sigma);    // 0: constant, as in the paper
+
+  // The tracker uses it with the interval of its timestamps, the same for every instance.
+  SilhouetteSequence seq(3, screw_pose, 100);
+  Tracker tracker;
+  Message error;
+  CHECK_TRUE(ok(tracker.init(TrackerConfig{}, seq.rig, seq.person, coarse_start(seq.truth[0]), error)));
+  TrackOutput out;
+  const std::uint64_t interval_ns = 1000000000ull / 30;
+  for (int f = 0; f < 3; ++f) CHECK_TRUE(ok(tracker.step(f, f * interval_ns, seq.frames[f].views, out)));
+  const Phi expected = prior_sigma_at(sigma, at15, static_cast<Real>(interval_ns) * 1e-9);
+  for (int i = 0; i < tracker.instance_count(); ++i) {
+    const Phi used = tracker.start_cov_of(i).diagonal().cwiseSqrt();
+    for (int k = 0; k < kPhiDim; ++k) DOUBLES_EQUAL(expected[k], used[k], 1e-12 * expected[k]);
+  }
 }
 
 namespace {
@@ -138,7 +172,7 @@ void cover_hand(const Rig& rig, const PersonDimensions& person, const Phi& truth
 TEST(TrackerLoop, WeakFitsKeepThePoseValidOnlyForALimitedTime) {
   // Clean frames; the hand covered (the fits weaken and drift), with three blank frames in the
   // middle (the fits fail and the bank re-initialises); clean again.
-  const int first_covered = 5, first_blank = 18, first_clean = 23, frames = 30;
+  const int first_covered = 5, first_blank = 18, first_clean = 23, frames = 36;
   SilhouetteSequence seq(frames, screw_pose, 100);
   SyntheticViews blank;
   ViewStyle flat;
@@ -155,6 +189,7 @@ TEST(TrackerLoop, WeakFitsKeepThePoseValidOnlyForALimitedTime) {
   Tracker tracker;
   Message error;
   CHECK_TRUE(ok(tracker.init(config, seq.rig, seq.person, coarse_start(seq.truth[0]), error)));
+  int back_within_1cm = -1;  // the first frame after the cover from which every fit is within 1 cm
   for (int f = 0; f < frames; ++f) {
     const bool blanked = f >= first_blank && f < first_clean - 2;
     TrackOutput out;
@@ -166,10 +201,13 @@ TEST(TrackerLoop, WeakFitsKeepThePoseValidOnlyForALimitedTime) {
       CHECK_TEXT(out.state == TrackState::kTracking, where.c_str());
       CHECK_TEXT(e < 0.01, where.c_str());
     } else if (f >= first_clean + 2) {
-      // Back on the limb two frames after the cover goes, within a centimetre two frames later
-      // (host and aarch64 round differently on the way).
+      // Back on the limb two frames after the cover goes. The fits close the rest of the drift
+      // step by step: at 25 fps the prior is a third of the 15 fps one (prior_frame_interval), and
+      // each fit stays near the drifted prediction. Host and aarch64 drift and round differently.
       CHECK_TEXT(out.state == TrackState::kTracking, where.c_str());
-      CHECK_TEXT(e < (f >= first_clean + 4 ? 0.01 : 0.03), where.c_str());
+      CHECK_TEXT(e < 0.08, where.c_str());
+      if (e >= 0.01) back_within_1cm = -1;
+      else if (back_within_1cm < 0) back_within_1cm = f;
     } else if (f < first_covered + valid_weak_frames) {
       CHECK_TEXT(out.state == TrackState::kDegraded && out.pose_valid, where.c_str());
     } else if (f < first_clean) {
@@ -178,4 +216,7 @@ TEST(TrackerLoop, WeakFitsKeepThePoseValidOnlyForALimitedTime) {
       CHECK_TEXT(out.state == TrackState::kLost && !out.pose_valid, where.c_str());
     }
   }
+  // Within a centimetre a third of a second after the cover goes, and from then on (six frames
+  // after it on the host).
+  CHECK_TEXT(back_within_1cm >= 0 && back_within_1cm <= first_clean + 8, std::to_string(back_within_1cm).c_str());
 }

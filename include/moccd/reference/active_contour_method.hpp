@@ -96,7 +96,8 @@ struct ActiveContourParams {
   int min_valid_samples = 12;
 
   // WTA criterion (ii) and the filters' initial uncertainty: the MOCCD tracker's prior_sigma and
-  // initial_sigma (TrackerConfig), the same framework.
+  // initial_sigma (TrackerConfig), the same framework. Constant: the tracker's prior narrows only
+  // above 15 fps (prior_frame_interval), and the comparison of docs/results.md runs at 15 fps.
   Phi prediction_sigma = per_parameter(kinematic_defaults::kPredictionSpread);
   Phi initial_sigma = (Phi() << 0.05, 0.05, 0.05, 0.2, 0.2, 0.2, 0.2, 0.008, 0.008).finished();
 
