@@ -2,7 +2,8 @@
 # Renders the benchmark suite with moccd-render: one folder per sequence in the shared format
 # (docs: dataset-format.md), each with a contact sheet (contact_sheet.png).
 #
-# Usage: scripts/make-benchmark.sh [--short|--validation|--occlusion|--ranking] [--labels] [OUT_DIR]
+# Usage: scripts/make-benchmark.sh [--short|--validation|--occlusion|--ranking] [--labels]
+#                                  [--fps F] [OUT_DIR]
 #   (default)  the standard suite: 14 sequences x 120 image triples, into out/benchmark
 #   --short    the CI suite: 3 sequences x 30 triples, into out/benchmark-short
 #   --validation  held-out suite: the standard entries with other seeds, 14 x 80, into
@@ -13,6 +14,8 @@
 #   --ranking  the ranking suite: every configuration x motion x person, 80 x 60 triples (other
 #              seeds), into out/benchmark-ranking (scripts/compare-runs.py ranks changes on it)
 #   --labels   also write label masks (labels/camN/NNNNNN.pgm)
+#   --fps F    the same motions at F frames per second instead of the suites' 15 (F / 15 times
+#              the frames over the same duration), into the default folder with -Ffps appended
 #   OUT_DIR    where to write instead of the default
 # A sequence already complete in OUT_DIR (its completion marker and its last frame of every
 # camera exist) is kept; anything else there (a half-written sequence) is rendered again.
@@ -21,22 +24,28 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; }
 
 suite=standard
 out=""
+fps=15  # every suite's rate (render/benchmark_suite.cpp)
 extra=()
-for arg in "$@"; do
-  case "$arg" in
+while [ $# -gt 0 ]; do
+  case "$1" in
     --short) suite=short ;;
     --validation) suite=validation ;;
     --occlusion) suite=occlusion ;;
     --ranking) suite=ranking ;;
     --labels) extra+=(--labels) ;;
+    --fps)
+      [ $# -ge 2 ] && [[ "$2" =~ ^[1-9][0-9]*$ ]] && [ "$2" -le 240 ] ||
+        { echo "make-benchmark: --fps needs a whole number of frames per second, 1 to 240" >&2; exit 2; }
+      fps=$2; shift ;;
     -h|--help) usage; exit 0 ;;
-    -*) echo "make-benchmark: unknown option $arg" >&2; usage >&2; exit 2 ;;
-    *) out="$arg" ;;
+    -*) echo "make-benchmark: unknown option $1" >&2; usage >&2; exit 2 ;;
+    *) out="$1" ;;
   esac
+  shift
 done
 if [ -z "$out" ]; then
   out=out/benchmark
@@ -44,6 +53,7 @@ if [ -z "$out" ]; then
   [ "$suite" = validation ] && out=out/benchmark-validation
   [ "$suite" = occlusion ] && out=out/benchmark-occlusion
   [ "$suite" = ranking ] && out=out/benchmark-ranking
+  [ "$fps" = 15 ] || out="$out-${fps}fps"
 fi
 
 renderer=${MOCCD_RENDER:-build/host/src/tools/moccd-render/moccd-render}
@@ -69,13 +79,15 @@ rendered=0
 kept=0
 while read -r name frames; do
   dir="$out/$name"
+  frames=$(((frames * fps + 7) / 15))  # the same duration at the rate asked for
   if complete "$dir" "$frames"; then
     echo "$name: complete, kept"
     kept=$((kept + 1))
     continue
   fi
   rm -rf "$dir"
-  "$renderer" --suite "$suite" --sequence "$name" --out "$dir" ${extra[@]+"${extra[@]}"}
+  "$renderer" --suite "$suite" --sequence "$name" --out "$dir" --fps "$fps" --frames "$frames" \
+    ${extra[@]+"${extra[@]}"}
   rendered=$((rendered + 1))
 done < <("$renderer" --list --suite "$suite")
 echo "make-benchmark: suite '$suite' in $out: $rendered rendered, $kept kept, $(($(date +%s) - start)) s"

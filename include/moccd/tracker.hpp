@@ -39,13 +39,13 @@ struct TrackerConfig {
   WtaParameters wta;
 
   // The prior covariance of every MOCCD around its filter's prediction (paper: "assumed to be a
-  // constant matrix"; constant here at a given frame rate, below). Its spread is how far the limb
-  // may lie from a prediction, not how
-  // far it moves in a frame: the velocity model's error one frame ahead at the slowest frame rate
-  // (kinematic_defaults::kPredictionSpread: 1.8 cm, 0.053 rad, 6 mm). A spread of a whole frame's
-  // motion (3 cm and 0.12 rad, the value before) lets the fits slide where the images do not hold
-  // them: on the rendered suites it left 1.5 to 2.4 times the frames tracking while more than
-  // 12 cm off (331 / 66 / 121 against 220 / 27 / 71; docs/moccd.md, "The MOCCD's prior").
+  // constant matrix"; here constant at a given frame rate, below). Its spread is how far the limb
+  // may lie from a prediction, not how far it moves in a frame: the velocity model's error one
+  // frame ahead at the slowest frame rate (kinematic_defaults::kPredictionSpread: 1.8 cm,
+  // 0.053 rad, 6 mm). A spread of a whole frame's motion (3 cm and 0.12 rad, the value before)
+  // lets the fits slide where the images do not hold them: on the rendered suites it left 1.5 to
+  // 2.4 times the frames tracking while more than 12 cm off (331 / 66 / 121 against 220 / 27 / 71;
+  // docs/moccd.md, "The MOCCD's prior").
   Phi prior_sigma = per_parameter(kinematic_defaults::kPredictionSpread);
   // The frame interval prior_sigma holds at. A prediction dt ahead is off by a dt^2 / 2, so at a
   // shorter interval the position and angle parts narrow with (dt / prior_frame_interval)^2, frame
