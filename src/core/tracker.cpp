@@ -92,7 +92,7 @@ Phi prior_sigma_at(const Phi& prior_sigma, Real prior_frame_interval, Real dt) {
   if (!(prior_frame_interval > 0) || !(dt < prior_frame_interval)) return prior_sigma;
   const Real ratio = dt / prior_frame_interval;
   Phi sigma = prior_sigma;
-  sigma.head<7>() *= ratio * ratio;  // p1 and the four angles; the radii keep theirs
+  sigma.head<kR1>() *= ratio * ratio;  // p1 and the four angles, before the radii, which keep theirs
   return sigma;
 }
 

@@ -158,16 +158,32 @@ void sleep_ms(int ms) {
   nanosleep(&t, nullptr);
 }
 
+// A capture source in front of another that passes every call on; the test sources below change
+// only what they are about.
+class ForwardingSource : public hal::CaptureSource {
+ public:
+  explicit ForwardingSource(hal::CaptureSource& inner) : inner_(inner) {}
+  int camera_count() const override { return inner_.camera_count(); }
+  Status start() override { return inner_.start(); }
+  Status acquire(const hal::FrameSet** frames, int timeout_ms) override { return inner_.acquire(frames, timeout_ms); }
+  void release(const hal::FrameSet* frames) override { inner_.release(frames); }
+  void stop() override { inner_.stop(); }
+  const Message& last_error() const override { return inner_.last_error(); }
+  std::uint64_t pairing_tolerance_ns() const override { return inner_.pairing_tolerance_ns(); }
+  hal::CaptureStats stats() const override { return inner_.stats(); }
+
+ protected:
+  hal::CaptureSource& inner_;
+};
+
 // A capture source that passes on the first `frames` sets of another and then goes silent, as a
 // camera whose cable was pulled: acquire() times out until the pipeline stops. With
 // camera_timeout, the first of those timeouts is a backend's per-camera timeout, as the V4L2 and
 // libcamera backends report one: it counts a source error and names the camera.
-class SilentAfter : public hal::CaptureSource {
+class SilentAfter : public ForwardingSource {
  public:
   SilentAfter(hal::CaptureSource& inner, int frames, bool camera_timeout)
-      : inner_(inner), left_(frames), camera_timeout_(camera_timeout) {}
-  int camera_count() const override { return inner_.camera_count(); }
-  Status start() override { return inner_.start(); }
+      : ForwardingSource(inner), left_(frames), camera_timeout_(camera_timeout) {}
   Status acquire(const hal::FrameSet** frames, int timeout_ms) override {
     if (left_ == 0) {
       sleep_ms(timeout_ms);
@@ -181,10 +197,7 @@ class SilentAfter : public hal::CaptureSource {
     if (ok(status)) --left_;
     return status;
   }
-  void release(const hal::FrameSet* frames) override { inner_.release(frames); }
-  void stop() override { inner_.stop(); }
   const Message& last_error() const override { return timeout_reported_ ? error_ : inner_.last_error(); }
-  std::uint64_t pairing_tolerance_ns() const override { return inner_.pairing_tolerance_ns(); }
   hal::CaptureStats stats() const override {
     hal::CaptureStats stats = inner_.stats();
     stats.errors += timeout_reported_ ? 1 : 0;
@@ -192,7 +205,6 @@ class SilentAfter : public hal::CaptureSource {
   }
 
  private:
-  hal::CaptureSource& inner_;
   int left_;
   bool camera_timeout_;
   bool timeout_reported_ = false;
@@ -202,11 +214,9 @@ class SilentAfter : public hal::CaptureSource {
 // A source that stamps each set as a live camera would, on this machine's CLOCK_MONOTONIC at the
 // moment it is acquired, moved by offset_ns: behind (a real exposure) or ahead (a camera whose
 // clock, or whose end-of-frame offset, is wrong).
-class Restamped : public hal::CaptureSource {
+class Restamped : public ForwardingSource {
  public:
-  Restamped(hal::CaptureSource& inner, std::int64_t offset_ns) : inner_(inner), offset_ns_(offset_ns) {}
-  int camera_count() const override { return inner_.camera_count(); }
-  Status start() override { return inner_.start(); }
+  Restamped(hal::CaptureSource& inner, std::int64_t offset_ns) : ForwardingSource(inner), offset_ns_(offset_ns) {}
   Status acquire(const hal::FrameSet** frames, int timeout_ms) override {
     const Status status = inner_.acquire(frames, timeout_ms);
     if (ok(status) && *frames != nullptr) {
@@ -217,14 +227,8 @@ class Restamped : public hal::CaptureSource {
     }
     return status;
   }
-  void release(const hal::FrameSet* frames) override { inner_.release(frames); }
-  void stop() override { inner_.stop(); }
-  const Message& last_error() const override { return inner_.last_error(); }
-  std::uint64_t pairing_tolerance_ns() const override { return inner_.pairing_tolerance_ns(); }
-  hal::CaptureStats stats() const override { return inner_.stats(); }
 
  private:
-  hal::CaptureSource& inner_;
   std::int64_t offset_ns_;
 };
 

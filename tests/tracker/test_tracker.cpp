@@ -125,8 +125,8 @@ TEST(TrackerLoop, ThePriorNarrowsWithTheSquareOfAShorterFrameInterval) {
   const Phi sigma = per_parameter(kinematic_defaults::kPredictionSpread);
   const Real at15 = 1.0 / 15.0;
   const Phi at30 = prior_sigma_at(sigma, at15, 1.0 / 30.0);
-  for (int k = 0; k < 7; ++k) DOUBLES_EQUAL(0.25 * sigma[k], at30[k], 1e-15);
-  for (int k = 7; k < kPhiDim; ++k) DOUBLES_EQUAL(sigma[k], at30[k], 0);
+  for (int k = 0; k < kR1; ++k) DOUBLES_EQUAL(0.25 * sigma[k], at30[k], 1e-15);
+  for (int k = kR1; k < kPhiDim; ++k) DOUBLES_EQUAL(sigma[k], at30[k], 0);
   CHECK_TRUE(prior_sigma_at(sigma, at15, at15) == sigma);
   CHECK_TRUE(prior_sigma_at(sigma, at15, 2 * at15) == sigma);  // a dropped frame: not wider
   CHECK_TRUE(prior_sigma_at(sigma, 0, 1.0 / 30.0) == sigma);    // 0: constant, as in the paper
