@@ -3,7 +3,7 @@
 # (docs: dataset-format.md), each with a contact sheet (contact_sheet.png).
 #
 # Usage: scripts/make-benchmark.sh [--short|--validation|--occlusion|--ranking] [--labels]
-#                                  [--fps F] [OUT_DIR]
+#                                  [--fps F] [--speed S] [OUT_DIR]
 #   (default)  the standard suite: 14 sequences x 120 image triples, into out/benchmark
 #   --short    the CI suite: 3 sequences x 30 triples, into out/benchmark-short
 #   --validation  held-out suite: the standard entries with other seeds, 14 x 80, into
@@ -16,6 +16,8 @@
 #   --labels   also write label masks (labels/camN/NNNNNN.pgm)
 #   --fps F    the same motions at F frames per second instead of the suites' 15 (F / 15 times
 #              the frames over the same duration), into the default folder with -Ffps appended
+#   --speed S  the motions S times as fast (0 < S <= 8), the same frames at the same rate: a
+#              person's quick reach, which the written motions are not; -Sx appended to the folder
 #   OUT_DIR    where to write instead of the default
 # A sequence already complete in OUT_DIR (its completion marker and its last frame of every
 # camera exist) is kept; anything else there (a half-written sequence) is rendered again.
@@ -24,11 +26,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-usage() { sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'; }
 
 suite=standard
 out=""
 fps=15  # every suite's rate (render/benchmark_suite.cpp)
+speed=1
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -41,6 +44,10 @@ while [ $# -gt 0 ]; do
       [ $# -ge 2 ] && [[ "$2" =~ ^[1-9][0-9]*$ ]] && [ "$2" -le 240 ] ||
         { echo "make-benchmark: --fps needs a whole number of frames per second, 1 to 240" >&2; exit 2; }
       fps=$2; shift ;;
+    --speed)
+      [ $# -ge 2 ] && [[ "$2" =~ ^[0-9]+(\.[0-9]+)?$ ]] && awk -v s="$2" 'BEGIN { exit !(s > 0 && s <= 8) }' ||
+        { echo "make-benchmark: --speed needs a number above 0 and at most 8" >&2; exit 2; }
+      speed=$2; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "make-benchmark: unknown option $1" >&2; usage >&2; exit 2 ;;
     *) out="$1" ;;
@@ -54,6 +61,7 @@ if [ -z "$out" ]; then
   [ "$suite" = occlusion ] && out=out/benchmark-occlusion
   [ "$suite" = ranking ] && out=out/benchmark-ranking
   [ "$fps" = 15 ] || out="$out-${fps}fps"
+  [ "$speed" = 1 ] || out="$out-${speed}x"
 fi
 
 renderer=${MOCCD_RENDER:-build/host/src/tools/moccd-render/moccd-render}
@@ -87,7 +95,7 @@ while read -r name frames; do
   fi
   rm -rf "$dir"
   "$renderer" --suite "$suite" --sequence "$name" --out "$dir" --fps "$fps" --frames "$frames" \
-    ${extra[@]+"${extra[@]}"}
+    --speed "$speed" ${extra[@]+"${extra[@]}"}
   rendered=$((rendered + 1))
 done < <("$renderer" --list --suite "$suite")
 echo "make-benchmark: suite '$suite' in $out: $rendered rendered, $kept kept, $(($(date +%s) - start)) s"

@@ -94,8 +94,8 @@ Status render_sequence(const SequenceSpec& spec, const std::string& dir_in, cons
   std::string dir = dir_in;
   while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
   if (spec.frames < 1 || spec.fps <= 0 || spec.distance < 0.3 || spec.max_value < 1 || spec.max_value > 65535 ||
-      spec.motion_blur < 1 || spec.threads < 1) {
-    error = "render: frames, fps, distance, max_value, motion_blur or threads out of range";
+      spec.motion_blur < 1 || spec.threads < 1 || !(spec.motion_speed > 0 && spec.motion_speed <= kMaxMotionSpeed)) {
+    error = "render: frames, fps, distance, max_value, motion_blur, threads or motion_speed out of range";
     return Status::kInvalidArgument;
   }
   RigPreset preset;
@@ -106,7 +106,9 @@ Status render_sequence(const SequenceSpec& spec, const std::string& dir_in, cons
   const Person person = make_person(spec.person);
 
   // Trajectory, shifted in depth so the limb's mean distance from the rig is the requested one.
-  const Motion motion(spec.motion, spec.configuration, spec.distance, spec.frames / spec.fps, spec.seed);
+  const Motion motion(spec.motion, spec.configuration, spec.distance, spec.motion_speed * spec.frames / spec.fps,
+                      spec.seed);
+  auto pose_at = [&](double time) { return motion.pose(spec.motion_speed * time); };
   std::vector<ActorPose> poses(static_cast<std::size_t>(spec.frames));
   Actor planner(person, spec.configuration);
   Vec3 limb_centre = Vec3::Zero();
@@ -115,7 +117,7 @@ Status render_sequence(const SequenceSpec& spec, const std::string& dir_in, cons
     limb_centre.setZero();
     for (int f = 0; f < spec.frames; ++f) {
       ActorPose& pose = poses[static_cast<std::size_t>(f)];
-      if (pass == 0) pose = motion.pose(f / spec.fps);
+      if (pass == 0) pose = pose_at(f / spec.fps);
       planner.set_pose(pose);
       const LimbPoints p = planner.points();
       const Vec3 centre = (p.p1 + p.p2 + p.p3) / 3.0;
@@ -250,9 +252,9 @@ Status render_sequence(const SequenceSpec& spec, const std::string& dir_in, cons
         ActorPose pose = poses[static_cast<std::size_t>(frame)];
         if (spec.motion_blur > 1) {
           const double dt = spec.exposure_time * ((k + 0.5) / spec.motion_blur - 0.5);
-          pose = motion.pose(frame / spec.fps + dt);
+          pose = pose_at(frame / spec.fps + dt);
           pose.elbow.z() = poses[static_cast<std::size_t>(frame)].elbow.z() +
-                           (pose.elbow.z() - motion.pose(frame / spec.fps).elbow.z());
+                           (pose.elbow.z() - pose_at(frame / spec.fps).elbow.z());
           pose.elbow.x() += leave_offset(frame / spec.fps + dt);
         }
         actor.set_pose(pose);

@@ -19,6 +19,10 @@ namespace render {
 // Written last into a finished sequence folder.
 inline constexpr const char* kCompleteMarker = "COMPLETE";
 
+// Faster than this the written motions' strokes (0.7 s and more) last fewer than two frames at
+// 15 fps, and nothing could track them.
+inline constexpr double kMaxMotionSpeed = 8.0;
+
 struct SequenceSpec {
   std::string name = "custom";
   HandConfiguration configuration = HandConfiguration::kFist;
@@ -27,6 +31,10 @@ struct SequenceSpec {
   double distance = 1.2;       // mean distance of the limb from the rig, metres
   int frames = 120;
   double fps = 15;
+  // The motion plays this many times as fast as written (motion.cpp), the frame rate unchanged:
+  // a person's quick reach is the case the prior and the filters are sized for, and the written
+  // motions are gentle (docs/moccd.md). Scene events (a pole, leaving the view) keep the clock.
+  double motion_speed = 1.0;
   std::uint64_t seed = 1;
   std::string rig = "digiclops";
   double resolution_scale = 1.0;  // 1: VGA; smaller for quick tests (see make_rig)

@@ -301,6 +301,32 @@ TEST(Renderer, SameSeedSameBytesWhateverTheThreadCount) {
   std::filesystem::remove_all(other.dir);
 }
 
+// Twice the speed at twice the frame rate samples the motion at the same moments: the same
+// truth and the same images, in half the time.
+TEST(Renderer, AFasterMotionShowsTheSamePosesSooner) {
+  SequenceSpec spec = small_spec(HandConfiguration::kFist, MotionKind::kScrew, 0, 0.9);
+  spec.motion_speed = 2;
+  spec.fps *= 2;
+  const Rendered fast = render_once("fist_fast", spec, false);
+  CHECK_TRUE(fast.ok);
+  for (const char* file : {"/groundtruth.csv", "/cam0/000001.pgm", "/cam2/000002.pgm", "/labels/cam1/000002.pgm"}) {
+    const std::string a = file_bytes(fist_sequence().dir + file), b = file_bytes(fast.dir + file);
+    CHECK_TEXT(!a.empty(), file);
+    CHECK_TEXT(a == b, file);
+  }
+  CHECK_FALSE(file_bytes(fist_sequence().dir + "/timestamps.csv") == file_bytes(fast.dir + "/timestamps.csv"));
+  std::filesystem::remove_all(fast.dir);
+
+  std::string error;
+  for (double speed : {0.0, -1.0, moccd::render::kMaxMotionSpeed * 1.01}) {
+    spec.motion_speed = speed;
+    const std::string dir = temp_dir("fist_bad_speed", false);
+    CHECK_TRUE(moccd::render::render_sequence(spec, dir, nullptr, error) == moccd::Status::kInvalidArgument);
+    STRCMP_CONTAINS("motion_speed", error.c_str());
+    std::filesystem::remove_all(dir);
+  }
+}
+
 TEST(Renderer, ImagesLookLikeCameraImages) {
   // Not blank, not saturated, with noise: neighbouring pixels of a flat area differ.
   const cv::Mat image = cv::imread(fist_sequence().dir + "/cam1/000002.pgm", cv::IMREAD_UNCHANGED);

@@ -24,6 +24,7 @@ void usage() {
       "  --motion M          screw | depth | lateral | pointing              (default screw)\n"
       "  --person P          1..4 (default 1)          --distance D  metres (default 1.2)\n"
       "  --frames N          (default 120)             --fps F       (default 15)\n"
+      "  --speed S           the motion S times as fast, same frame rate (default 1, at most 8)\n"
       "  --seed S            (default 1)               --name N      (default: folder name)\n"
       "  --rig R             digiclops | stereo | mono | wide | pinhole (default digiclops)\n"
       "  --scale S           sensor scale (default 1: 640x480; 0.5: 320x240, same field of view)\n"
@@ -152,6 +153,9 @@ int main(int argc, char** argv) {
     } else if (key == "--fps") {
       good = numeric && number > 0 && number <= 1000;
       spec.fps = number;
+    } else if (key == "--speed") {
+      good = numeric && number > 0 && number <= moccd::render::kMaxMotionSpeed;
+      spec.motion_speed = number;
     } else if (key == "--seed") {
       good = numeric && number >= 0;
       spec.seed = std::strtoull(value.c_str(), nullptr, 10);
