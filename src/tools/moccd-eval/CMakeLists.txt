@@ -18,6 +18,9 @@ if(MOCCD_BUILD_TESTS)
   # scripts/compare-runs.py on reports of known differences and on two runs of this tool.
   add_test(NAME moccd_eval.compare_runs
            COMMAND ${PROJECT_SOURCE_DIR}/tests/eval_tool/compare_runs.sh $<TARGET_FILE:moccd-eval>)
+  # scripts/compare-settings.sh: a candidate against the defaults on a suite of the tiny sequence.
+  add_test(NAME moccd_eval.compare_settings
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/eval_tool/compare_settings.sh $<TARGET_FILE:moccd-eval>)
   # The three-filter bank on the rendered screw-tightening sequence s03 (issue 6). Optimised builds
   # only: a sanitised renderer would take minutes for its 360 images, and the limits are figures of
   # the optimised build (docs/results.md).
