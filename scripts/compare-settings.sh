@@ -14,16 +14,17 @@
 # Writes OUT/defaults-SUITE.{json,csv,txt} and OUT/NAME-SUITE.{json,csv,txt} (SUITE: the suite
 # folder's name) and OUT/NAME-SUITE.compare.txt. The defaults' report of a suite is reused while it
 # is newer than the moccd-eval binary and the suite folder; delete it to run it again.
-# MOCCD_EVAL may name the moccd-eval binary; otherwise the host build's is used (built here when
-# missing). Exit status 2 on bad usage, 1 when a run fails (its message shown).
+# Default folders are the repository's. MOCCD_EVAL may name the moccd-eval binary; otherwise the
+# host build's is used (built here when missing). Exit status 2 on bad usage, 1 when a run fails
+# (its message shown).
 set -euo pipefail
-cd "$(dirname "$0")/.."
+repo="$(cd "$(dirname "$0")/.." && pwd)"  # paths given stay relative to where it is called from
 
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; }
 die() { echo "compare-settings: $*" >&2; exit 2; }
 
 suites=()
-out=out/compare
+out=$repo/out/compare
 name=candidate
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -40,7 +41,7 @@ while [ $# -gt 0 ]; do
 done
 [ "$name" != defaults ] || die "--name defaults is the baseline's name"
 if [ ${#suites[@]} -eq 0 ]; then
-  for dir in out/benchmark-ranking out/benchmark-ranking-2x; do
+  for dir in "$repo/out/benchmark-ranking" "$repo/out/benchmark-ranking-2x"; do
     [ -d "$dir" ] && suites+=("$dir")
   done
   [ ${#suites[@]} -gt 0 ] ||
@@ -54,11 +55,10 @@ for dir in "${suites[@]}"; do
   seen[$suite]=1
 done
 
-evaluate=${MOCCD_EVAL:-build/host/src/tools/moccd-eval/moccd-eval}
+evaluate=${MOCCD_EVAL:-$repo/build/host/src/tools/moccd-eval/moccd-eval}
 if [ ! -x "$evaluate" ]; then
   echo "compare-settings: building moccd-eval"
-  cmake --preset host > /dev/null
-  cmake --build --preset host --target moccd-eval -j 2
+  (cd "$repo" && cmake --preset host > /dev/null && cmake --build --preset host --target moccd-eval -j 2)
 fi
 mkdir -p "$out"
 
@@ -82,7 +82,7 @@ for dir in "${suites[@]}"; do
     run "$base" "$dir"
   fi
   run "$out/$name-$suite" "$dir" "$@"
-  python3 scripts/compare-runs.py "$base.json" "$out/$name-$suite.json" > "$out/$name-$suite.compare.txt"
+  python3 "$repo/scripts/compare-runs.py" "$base.json" "$out/$name-$suite.json" > "$out/$name-$suite.compare.txt"
   echo "== $suite"
   grep -Ev '^    [^ ]+: p[123] ' "$out/$name-$suite.compare.txt" || true  # all but the pairs that changed
 done

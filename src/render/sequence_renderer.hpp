@@ -19,8 +19,8 @@ namespace render {
 // Written last into a finished sequence folder.
 inline constexpr const char* kCompleteMarker = "COMPLETE";
 
-// Faster than this the written motions' strokes (0.7 s and more) last fewer than two frames at
-// 15 fps, and nothing could track them.
+// At this speed the written motions' shortest strokes (0.7 s) last about a frame and a half at
+// 15 fps; faster is no motion a tracker could follow.
 inline constexpr double kMaxMotionSpeed = 8.0;
 
 struct SequenceSpec {
