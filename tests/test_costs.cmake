@@ -8,7 +8,7 @@ foreach(entry IN ITEMS
     moccd_test_reliability.FaultsTimingAndFreeze=32 moccd_test_reliability.FaultsCameraLoss=31
     moccd_test_reliability.Determinism=29 moccd_test_reliability.FaultsCorruptImages=29
     moccd_eval.end_to_end=26 moccd_test_reliability.DaemonCameraScreen=24
-    moccd_test_reliability.DaemonFrozenCamera=23 moccd_eval.screw_tracking=20
+    moccd_test_reliability.DaemonFrozenCamera=23 moccd_eval.screw_tracking=20 moccd_eval.screw_tracking_fast=20
     moccd_test_daemon.DaemonPipeline=14 moccd_trackd_end_to_end=14 moccd_eval.compare_runs=12
     moccd_test_reliability.CameraScreen=12)
   string(REPLACE "=" ";" entry "${entry}")

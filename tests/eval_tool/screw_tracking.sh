@@ -14,28 +14,34 @@
 # docs/reliability.md, "Determinism"; measured with that wider prior) elbow and wrist were 4.3 and
 # 2.8 cm off, no frame lost, the wrist at most 4.2 cm, the fingertip 15.5 cm. s01_screw_fist, the striped
 # sleeve, is not tracked by the MOCCD's side model at all (docs/results-why.md, issue 7).
-# Usage: screw_tracking.sh MOCCD_RENDER MOCCD_EVAL
+# With SPEED (moccd-render --speed) the same sequence plays that many times as fast, twice the
+# reversals or more, under the same limits: at 2 a person's quick strokes, what the filters and the
+# prior are sized for (docs/moccd.md, "Faster motions"); measured at 2: no frame lost, the wrist at
+# most 4.8 cm, elbow and wrist 3.9 and 2.7 cm, the fingertip 5.6 cm (at 3: 5.2, 4.0, 2.8, 7.2 cm).
+# Usage: screw_tracking.sh MOCCD_RENDER MOCCD_EVAL [SPEED]
 set -uo pipefail
 render_exe="$1"
 eval_exe="$2"
+speed="${3:-1}"
 frames=120
 work="$(mktemp -d /tmp/moccd-screw-tracking.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 
 "$render_exe" --out "$work/s03" --suite standard --sequence s03_screw_outstretched \
-  --frames "$frames" --no-contact-sheet > "$work/render.txt" 2>&1 ||
+  --frames "$frames" --speed "$speed" --no-contact-sheet > "$work/render.txt" 2>&1 ||
   { echo "FAIL: rendering"; cat "$work/render.txt"; exit 1; }
 "$eval_exe" --threads 1 --json "$work/r.json" --trace "$work/t.csv" "$work/s03" > "$work/eval.txt" 2>&1 ||
   { echo "FAIL: moccd-eval"; cat "$work/eval.txt"; exit 1; }
 cat "$work/eval.txt"
 
-python3 - "$work/s03" "$work/t.csv" "$work/r.json" "$frames" <<'PY'
+python3 - "$work/s03" "$work/t.csv" "$work/r.json" "$frames" "$speed" <<'PY'
 import csv, json, math, re, sys
 truth = list(csv.DictReader(open(sys.argv[1] + "/groundtruth.csv")))
 fps = float(re.search(r"^fps: *([0-9.]+)", open(sys.argv[1] + "/sequence.yaml").read(), re.M).group(1))
 trace = list(csv.DictReader(open(sys.argv[2])))
 report = json.load(open(sys.argv[3]))
 frames = int(sys.argv[4])
+speed = float(sys.argv[5])
 failures = []
 def need(cond, what):
     if not cond:
@@ -60,7 +66,7 @@ for a, b in zip(truth, truth[1:]):
     if last_sign and sign != last_sign:
         reversals += 1
     last_sign = sign
-need(reversals >= 6, "the rendered motion reverses at least 6 times (it did %d times)" % reversals)
+need(reversals >= 6 * speed, "the rendered motion reverses at least %d times (it did %d times)" % (6 * speed, reversals))
 
 lost = [int(r["frame"]) for r in trace if r["state"] == "lost"]
 need(not lost, "no frame lost (lost: %s)" % lost)

@@ -28,5 +28,9 @@ if(MOCCD_BUILD_TESTS)
     add_test(NAME moccd_eval.screw_tracking
              COMMAND ${PROJECT_SOURCE_DIR}/tests/eval_tool/screw_tracking.sh
                      $<TARGET_FILE:moccd-render> $<TARGET_FILE:moccd-eval>)
+    # The same at twice the speed: the reversals as quick as the filters are sized for.
+    add_test(NAME moccd_eval.screw_tracking_fast
+             COMMAND ${PROJECT_SOURCE_DIR}/tests/eval_tool/screw_tracking.sh
+                     $<TARGET_FILE:moccd-render> $<TARGET_FILE:moccd-eval> 2)
   endif()
 endif()
