@@ -61,7 +61,7 @@ if [ -z "$out" ]; then
   [ "$suite" = occlusion ] && out=out/benchmark-occlusion
   [ "$suite" = ranking ] && out=out/benchmark-ranking
   [ "$fps" = 15 ] || out="$out-${fps}fps"
-  [ "$speed" = 1 ] || out="$out-${speed}x"
+  awk -v s="$speed" 'BEGIN { exit !(s == 1) }' || out="$out-${speed}x"  # 1.0 is the written speed too
 fi
 
 renderer=${MOCCD_RENDER:-build/host/src/tools/moccd-render/moccd-render}
