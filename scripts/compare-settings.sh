@@ -13,14 +13,15 @@
 #                --filters cv; none compares the defaults with themselves (a determinism check)
 # Writes OUT/defaults-SUITE.{json,csv,txt} and OUT/NAME-SUITE.{json,csv,txt} (SUITE: the suite
 # folder's name) and OUT/NAME-SUITE.compare.txt. The defaults' report of a suite is reused while it
-# is newer than the moccd-eval binary and the suite folder; delete it to run it again.
+# is newer than the suite folder and the moccd-eval binary and was made by that same binary
+# (OUT/defaults-SUITE.eval names it); delete it to run it again.
 # Default folders are the repository's. MOCCD_EVAL may name the moccd-eval binary; otherwise the
 # host build's is used (built here when missing). Exit status 2 on bad usage, 1 when a run fails
 # (its message shown).
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"  # paths given stay relative to where it is called from
 
-usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
 die() { echo "compare-settings: $*" >&2; exit 2; }
 
 suites=()
@@ -60,6 +61,7 @@ if [ ! -x "$evaluate" ]; then
   echo "compare-settings: building moccd-eval"
   (cd "$repo" && cmake --preset host > /dev/null && cmake --build --preset host --target moccd-eval -j 2)
 fi
+evaluate_path=$(realpath "$evaluate")
 mkdir -p "$out"
 
 run() {  # run PREFIX SUITE_DIR [options...]: one moccd-eval run into PREFIX.{json,csv,txt}
@@ -76,10 +78,12 @@ run() {  # run PREFIX SUITE_DIR [options...]: one moccd-eval run into PREFIX.{js
 for dir in "${suites[@]}"; do
   suite=$(basename "$dir")
   base="$out/defaults-$suite"
-  if [ -f "$base.json" ] && [ -f "$base.csv" ] && [ "$base.json" -nt "$evaluate" ] && [ "$base.json" -nt "$dir" ]; then
-    echo "compare-settings: defaults-$suite: reused (newer than moccd-eval and the suite)"
+  if [ -f "$base.json" ] && [ -f "$base.csv" ] && [ "$base.json" -nt "$evaluate" ] && [ "$base.json" -nt "$dir" ] &&
+     [ "$(cat "$base.eval" 2> /dev/null)" = "$evaluate_path" ]; then
+    echo "compare-settings: defaults-$suite: reused (made by this moccd-eval, newer than it and the suite)"
   else
     run "$base" "$dir"
+    echo "$evaluate_path" > "$base.eval"
   fi
   run "$out/$name-$suite" "$dir" "$@"
   python3 "$repo/scripts/compare-runs.py" "$base.json" "$out/$name-$suite.json" > "$out/$name-$suite.compare.txt"

@@ -47,7 +47,7 @@ while [ $# -gt 0 ]; do
     --speed)
       [ $# -ge 2 ] && [[ "$2" =~ ^[0-9]+(\.[0-9]+)?$ ]] && awk -v s="$2" 'BEGIN { exit !(s > 0 && s <= 8) }' ||
         { echo "make-benchmark: --speed needs a number above 0 and at most 8" >&2; exit 2; }
-      speed=$2; shift ;;
+      speed=$(awk -v s="$2" 'BEGIN { printf "%g", s }'); shift ;;  # 2.0 and 2 name one folder
     -h|--help) usage; exit 0 ;;
     -*) echo "make-benchmark: unknown option $1" >&2; usage >&2; exit 2 ;;
     *) out="$1" ;;
@@ -61,7 +61,7 @@ if [ -z "$out" ]; then
   [ "$suite" = occlusion ] && out=out/benchmark-occlusion
   [ "$suite" = ranking ] && out=out/benchmark-ranking
   [ "$fps" = 15 ] || out="$out-${fps}fps"
-  awk -v s="$speed" 'BEGIN { exit !(s == 1) }' || out="$out-${speed}x"  # 1.0 is the written speed too
+  [ "$speed" = 1 ] || out="$out-${speed}x"
 fi
 
 renderer=${MOCCD_RENDER:-build/host/src/tools/moccd-render/moccd-render}

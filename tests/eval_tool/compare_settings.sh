@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Test of scripts/compare-settings.sh (CTest): on a suite of two copies of the tiny sequence, a
 # candidate equal to the defaults compares as no difference, a second candidate reuses the
-# defaults' run and its own report holds its options, a stale baseline is run again, and bad
-# usage or a failing run ends with the status and a message that say so.
+# defaults' run and its own report holds its options, a stale baseline or one of another binary
+# is run again, and bad usage or a failing run ends with the status and a message that say so.
 set -uo pipefail
 export MOCCD_EVAL="$1"
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -44,7 +44,14 @@ touch -d "2000-01-01" "$cmp/defaults-suite.json"
 ! grep -q "reused" "$work/stale.txt" || fail "a stale baseline reused"
 [ "$cmp/defaults-suite.json" -nt "$MOCCD_EVAL" ] || fail "the baseline not written again"
 
-# 4. Bad usage: status 2; a failing run: status 1 with moccd-eval's reason.
+# 4. A baseline made by another binary is run again, even when it is newer than this one.
+cp -p "$MOCCD_EVAL" "$work/other-eval"  # -p: the copy keeps the original's age
+MOCCD_EVAL="$work/other-eval" "$script" --suite "$work/suite" --out "$cmp" --name cv -- --filters cv --threads 1 \
+  > "$work/other.txt" 2>&1 || fail "another binary"
+! grep -q "reused" "$work/other.txt" || fail "a baseline of another binary reused"
+grep -qx "$work/other-eval" "$cmp/defaults-suite.eval" || fail "the baseline's binary not recorded"
+
+# 5. Bad usage: status 2; a failing run: status 1 with moccd-eval's reason.
 expect() {  # expect STATUS TEXT args...
   local status="$1" text="$2"
   shift 2
