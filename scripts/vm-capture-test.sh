@@ -19,6 +19,8 @@
 #        from the same build tree)
 #   MOCCD_VM_TEST=skip   skips the test (said so on the output, exit 0)
 #   MOCCD_VM_LIBCAMERA_LOG='*:DEBUG'   libcamera's log levels inside the VM (default '*:ERROR')
+#   MOCCD_VM_ROUNDS=N    boots the VM N times, each run checked (default 1): to catch a rare
+#                        race, e.g. 30 (console logs console-1.log ... in build/vm)
 # Needs root for apt-get (sudo otherwise). Downloads and builds are cached under build/vm.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -272,7 +274,8 @@ run_vivid() {
     echo "MOCCD_VM_RESULT $label FAIL insmod vivid"
   n=0
   while [ ! -e /dev/video2 ] && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
-  /moccd-capture-check v4l2 --label $label "$@" /dev/video0 /dev/video1 /dev/video2
+  timeout -s KILL 120 /moccd-capture-check v4l2 --label $label "$@" /dev/video0 /dev/video1 /dev/video2 ||
+    echo "$label: exit status $?"
   rmmod vivid
 }
 run_vivid 1 v4l2-single
@@ -285,14 +288,23 @@ stage v4l2-multi
 count() { sed -n "s/.* $1=\([0-9]*\) .*/\1/p" "$2" | tail -n 1; }
 tracked() { count tracked "$1"; }
 alerts() { count alerts "$1"; }
-# wait_for TEST LOG PID SECONDS: polls the shell function TEST (given LOG) until it succeeds;
-# fails when the daemon has exited or the time is up.
+# running PID: the process has not exited (a zombie, exited but not yet waited for, has).
+running() {
+  state=$(sed 's/.*) //' /proc/$1/stat 2> /dev/null | cut -d' ' -f1)
+  [ -n "$state" ] && [ "$state" != Z ]
+}
+exited() { ! running $pid; }  # the daemon of run_trackd
+# wait_for TEST ARG PID SECONDS: polls the shell function TEST (given ARG) until it succeeds;
+# fails when the process PID has exited or the time is up. The time is the clock's: on the
+# emulated CPU one poll (a few forks) takes far longer than its 0.1 s sleep, so counting polls
+# stretched 60 s to several minutes.
+uptime_s() { cut -d. -f1 /proc/uptime; }
 wait_for() {
-  n=0
+  deadline=$(($(uptime_s) + $4))
   until "$1" "$2"; do
-    kill -0 "$3" 2> /dev/null || return 1
-    [ $n -lt $(($4 * 10)) ] || return 1
-    sleep 0.1; n=$((n + 1))
+    running "$3" || { "$1" "$2"; return; }
+    [ "$(uptime_s)" -lt $deadline ] || return 1
+    sleep 0.1
   done
 }
 # wait_count NAME LOG PID COUNT SECONDS: the counter NAME reaches COUNT.
@@ -314,6 +326,10 @@ complete_for() {
   if [ "${i:-0}" != "${last:-0}" ]; then last=$i; mark=$t; fi
   [ $((${t:-0} - ${mark:-0})) -ge "$want_count" ]
 }
+# released DEVICE: the daemon holds no file of DEVICE open.
+released() {
+  for fd in /proc/$pid/fd/*; do [ "$(readlink "$fd")" != "$1" ] || return 1; done
+}
 # run_trackd LABEL CONFIG FRAMES [FAULT]: FRAMES tracked frames, then the fault: either
 # DEVICE CONTROL VALUE (a vivid control; FRAMES more frames must follow) or unbind FILE VALUE (the
 # device removed for good; the daemon must raise an alert), then SIGTERM.
@@ -327,7 +343,7 @@ run_trackd() {
   t0=$(cut -d' ' -f1 /proc/uptime)
   /moccd-trackd --config $config 2> /tmp/$label.log &
   pid=$!
-  wait_count tracked /tmp/$label.log $pid $frames 60 || echo "$label: not $frames frames within 60 s"
+  wait_count tracked /tmp/$label.log $pid $frames 30 || echo "$label: not $frames frames within 30 s"
   if [ "${1:-}" = unbind ]; then
     alerts_before=$(alerts /tmp/$label.log)
     fault_at=$(tracked /tmp/$label.log)
@@ -338,21 +354,38 @@ run_trackd() {
     echo "$label fault_at_tracked=$fault_at alert_after_s=$(echo "$t_fault $(cut -d' ' -f1 /proc/uptime)" |
       awk '{printf "%.1f", $2 - $1}')"
   elif [ $# -gt 0 ]; then
+    # vivid brings a disconnected device back when its last open file is closed, but decides that
+    # in each close without excluding the others': the setter and the daemon closing at once could
+    # each see the other still open, and the camera never came back (about one run in fifteen).
+    # So this shell holds the device open across the fault and closes it last: after the daemon
+    # has let go of it and a second has passed for the daemon's close to finish in the driver.
+    exec 9< "$1"
     /moccd-capture-check control "$@" | sed "s/^/$label fault: /"
     fault_at=$(tracked /tmp/$label.log)
-    wait_count tracked /tmp/$label.log $pid $((fault_at + frames)) 60 ||
-      echo "$label: not $frames frames after the fault within 60 s"
-    wait_complete /tmp/$label.log $pid $frames 60 ||
-      echo "$label: not $frames complete sets after the fault within 60 s"
+    wait_for released "$1" $pid 30 || echo "$label: the daemon still holds $1 30 s after the fault"
+    sleep 1
+    exec 9<&-
+    wait_count tracked /tmp/$label.log $pid $((fault_at + frames)) 30 ||
+      echo "$label: not $frames frames after the fault within 30 s"
+    wait_complete /tmp/$label.log $pid $frames 30 ||
+      echo "$label: not $frames complete sets after the fault within 30 s"
     echo "$label fault_at_tracked=$fault_at"
   fi
   t_stop=$(cut -d' ' -f1 /proc/uptime)
   kill -TERM $pid
+  # A daemon that does not stop is a failure of its own, with where its threads wait, not a hung VM.
+  wait_for exited /dev/null $pid 30 ||
+    { echo "$label: still running 30 s after SIGTERM, killed; its threads (name state wchan):"
+      for t in /proc/$pid/task/*; do
+        echo "$label thread: $(cat $t/comm) $(sed 's/.*) //' $t/stat | cut -d' ' -f1) $(cat $t/wchan)"
+      done
+      kill -KILL $pid; }
   wait $pid
   status=$?
   t1=$(cut -d' ' -f1 /proc/uptime)
   wait $recv
   grep -v '^moccd-trackd: frames=' /tmp/$label.log | sed "s/^/$label daemon: /" | head -n 20
+  grep '^moccd-trackd: frames=' /tmp/$label.log | tail -n 1 | sed "s/^/$label daemon: last status: /"
   sed "s/^/$label recv: /" /tmp/$label.recv
   echo "MOCCD_VM_CSV_BEGIN $label"
   cut -d, -f2,3,6,7,8,36,39,40 /tmp/$label.csv
@@ -388,7 +421,8 @@ if [ -f /modules/vimc.ko ]; then
   run_trackd trackd-libcamera /trackd/libcamera.yaml 5 unbind $vimc_unbind
   stage trackd-libcamera
   rmmod vimc && load_vimc
-  /moccd-capture-check libcamera --label libcamera-vimc
+  timeout -s KILL 60 /moccd-capture-check libcamera --label libcamera-vimc ||
+    echo "libcamera-vimc: exit status $?"
   stage libcamera-vimc
   # vimc removed under the capture check: reported with the camera's id, then stop() returns.
   timeout -s KILL 30 /moccd-capture-check libcamera --label libcamera-unplug \
@@ -406,33 +440,18 @@ initrd="$work/initrd.cpio.gz"
 prepared=$(date +%s)
 
 # Boot. No network device, no reboot, a hard time limit; qemu never outlives this script.
-log="$work/console.log"
-say "booting (log: $log)"
-set +e
 [ -n "${MOCCD_VM_PREPARE_ONLY:-}" ] && exit 0
-timeout --kill-after=5 240 qemu-system-x86_64 -m 512 -smp 1 -nographic -no-reboot -nic none \
-  -monitor none -serial stdio -kernel "$vmlinuz" -initrd "$initrd" \
-  -append "console=ttyS0 quiet loglevel=3 panic=-1 rdinit=/init" < /dev/null > "$log" 2>&1
-qemu_status=$?
-set -e
-finished=$(date +%s)
-tr -d '\r' < "$log" | grep -E '^(camera |libcamera |libcamera-unplug|refused |unplug |fatal |silent |check failed|MOCCD_VM_(RESULT|TRACKD|DONE)|trackd-[a-z0-9]* (fault|daemon|recv)|trackd-[a-z0-9]*: )' || true
-
-status=0
-[ $qemu_status -eq 0 ] || { say "qemu exited with $qemu_status"; status=1; }
-grep -q MOCCD_VM_DONE "$log" || { say "the VM did not finish its script"; status=1; }
-labels=(v4l2-single v4l2-multi)
-[ $with_libcamera -eq 0 ] || labels+=(libcamera-vimc libcamera-unplug)
-[ $with_libcamera -eq 1 ] || say "libcamera backend not built (no libcamera-dev): vimc part skipped"
-for label in "${labels[@]}"; do
-  line=$(tr -d '\r' < "$log" | { grep "^MOCCD_VM_RESULT $label " || true; } | tail -n 1)
-  case "$line" in
-    *" PASS "*) ;;
-    "") say "no result for $label"; status=1 ;;
-    *) say "$label failed"; status=1 ;;
-  esac
-done
-if tr -d '\r' < "$log" | grep -q "^MOCCD_VM_RESULT insmod"; then status=1; fi
+rounds=${MOCCD_VM_ROUNDS:-1}
+[[ "$rounds" =~ ^[1-9][0-9]*$ ]] || fail "MOCCD_VM_ROUNDS must be a positive whole number, not '$rounds'"
+# boot LOG: one run of the VM's script, its serial console in LOG; sets qemu_status.
+boot() {
+  set +e
+  timeout --kill-after=5 240 qemu-system-x86_64 -m 512 -smp 1 -nographic -no-reboot -nic none \
+    -monitor none -serial stdio -kernel "$vmlinuz" -initrd "$initrd" \
+    -append "console=ttyS0 quiet loglevel=3 panic=-1 rdinit=/init" < /dev/null > "$1" 2>&1
+  qemu_status=$?
+  set -e
+}
 
 # The daemon's runs, from its summary, the receiver's summary and the stream (CSV columns: sequence,
 # frame, state, pose_valid, alert, confirmation, camera_mask, cameras_used): exit 0 on SIGTERM, at
@@ -440,19 +459,19 @@ if tr -d '\r' < "$log" | grep -q "^MOCCD_VM_RESULT insmod"; then status=1; fi
 # (poses + alerts + the shutdown datagram), no valid pose on vivid's test pattern, the shutdown
 # datagram last; no capture stamp later than its acquisition and the latency within the stall
 # timeout; with a fault a camera_lost alert, then sets with every camera again.
-console_text=$(tr -d '\r' < "$log")
 field() { { grep -o " $2=[0-9]*" <<< "$1" || true; } | head -n 1 | cut -d= -f2; }
 check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT (0 none, 1 a camera lost and back, 2 lost for good)
   local label=$1 frames=$2 full_mask=$3 fault=$4
   local result summary received csv problems=()
-  result=$(grep "^MOCCD_VM_TRACKD $label " <<< "$console_text" | tail -n 1)
-  summary=$(grep "^$label daemon: moccd-trackd: summary:" <<< "$console_text" | tail -n 1)
-  received=$(grep "^$label recv: moccd-recv: accepted=" <<< "$console_text" | tail -n 1)
+  last_line() { { grep "$1" <<< "$console_text" || true; } | tail -n 1; }
+  result=$(last_line "^MOCCD_VM_TRACKD $label ")
+  summary=$(last_line "^$label daemon: moccd-trackd: summary:")
+  received=$(last_line "^$label recv: moccd-recv: accepted=")
   csv=$(sed -n "/^MOCCD_VM_CSV_BEGIN $label\$/,/^MOCCD_VM_CSV_END $label\$/p" <<< "$console_text" |
     sed '1,2d;$d')
   if [ -z "$result" ] || [ -z "$summary" ] || [ -z "$received" ]; then
-    say "no complete result for $label"
-    return 1
+    failed "no complete result for $label"
+    return
   fi
   local tracked published alerts sequence accepted rows valid
   tracked=$(field "$summary" tracked)
@@ -491,17 +510,53 @@ check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT (0 none, 1 a camera lost and 
   fi
   say "$label: tracked=$tracked published=$published alerts=$alerts datagrams=$sequence" \
     "accepted=$accepted valid=$valid $(grep -o 'run_s=.*' <<< "$result")"
-  if [ ${#problems[@]} -gt 0 ]; then
-    local p
-    for p in "${problems[@]}"; do say "$label: $p"; done
-    return 1
-  fi
+  local p
+  for p in "${problems[@]}"; do failed "$label: $p"; done
 }
-check_trackd trackd-v4l2 5 7 1 || status=1
-[ $with_libcamera -eq 0 ] || check_trackd trackd-libcamera 5 1 2 || status=1
-# Where the VM's time went: each stage's seconds, from the marks the VM printed.
-say "stages (s): $(grep -o 'MOCCD_VM_STAGE .*' <<< "$console_text" |
-  awk '{ printf "%s%s=%.1f", sep, $2, $3 - last; sep = " "; last = $3 }')"
-say "prepare $((prepared - started)) s, VM $((finished - prepared)) s"
-if [ $status -eq 0 ]; then say "passed"; else say "FAILED (console log: $log)"; fi
-exit $status
+
+# failed WHY: one reason the round fails, said now and kept for the last line (the one a CI
+# summary shows).
+failures=()
+failed() { say "$1"; failures+=("$1"); }
+labels=(v4l2-single v4l2-multi)
+[ $with_libcamera -eq 0 ] || labels+=(libcamera-vimc libcamera-unplug)
+[ $with_libcamera -eq 1 ] || say "libcamera backend not built (no libcamera-dev): vimc part skipped"
+failed_rounds=0
+for round in $(seq 1 "$rounds"); do
+  log="$work/console.log"
+  of=""
+  [ "$rounds" -eq 1 ] || { log="$work/console-$round.log"; of=", round $round of $rounds"; }
+  say "booting$of (log: $log)"
+  boot "$log"
+  finished=$(date +%s)
+  console_text=$(tr -d '\r' < "$log")
+  grep -E '^(camera |libcamera |libcamera-unplug|refused |unplug |fatal |silent |check failed|MOCCD_VM_(RESULT|TRACKD|DONE)|trackd-[a-z0-9]* (fault|daemon|recv|thread)|trackd-[a-z0-9]*: |(v4l2|libcamera)-[a-z]*: exit status)' \
+    <<< "$console_text" || true
+  before=${#failures[@]}
+  [ $qemu_status -eq 0 ] || failed "qemu exited with $qemu_status"
+  grep -q '^MOCCD_VM_DONE' <<< "$console_text" ||
+    failed "the VM did not finish its script (last stage: $(grep -o 'MOCCD_VM_STAGE [^ ]*' <<< "$console_text" |
+      tail -n 1 | cut -d' ' -f2))"
+  for label in "${labels[@]}"; do
+    line=$({ grep "^MOCCD_VM_RESULT $label " <<< "$console_text" || true; } | tail -n 1)
+    case "$line" in
+      *" PASS "*) ;;
+      "") failed "no result for $label" ;;
+      *) failed "$label failed" ;;
+    esac
+  done
+  if grep -q "^MOCCD_VM_RESULT insmod" <<< "$console_text"; then failed "a module did not load"; fi
+  check_trackd trackd-v4l2 5 7 1
+  [ $with_libcamera -eq 0 ] || check_trackd trackd-libcamera 5 1 2
+  # Where the VM's time went: each stage's seconds, from the marks the VM printed.
+  say "stages (s): $(grep -o 'MOCCD_VM_STAGE .*' <<< "$console_text" |
+    awk '{ printf "%s%s=%.1f", sep, $2, $3 - last; sep = " "; last = $3 }')"
+  [ ${#failures[@]} -eq "$before" ] || failed_rounds=$((failed_rounds + 1))
+done
+
+outcome="passed"
+[ ${#failures[@]} -eq 0 ] || outcome="FAILED: $(printf '%s; ' "${failures[@]}" | head -c 400)"
+[ "$rounds" -eq 1 ] || outcome="$outcome ($failed_rounds of $rounds rounds failed)"
+say "prepare $((prepared - started)) s, VM $((finished - prepared)) s: $outcome"
+[ ${#failures[@]} -eq 0 ] || { say "FAILED (console logs in $work)"; exit 1; }
+say "passed"
