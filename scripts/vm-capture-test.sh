@@ -359,7 +359,8 @@ run_trackd() {
     # each see the other still open, and the camera never came back (about one run in fifteen).
     # So this shell holds the device open across the fault and closes it last: after the daemon
     # has let go of it and a second has passed for the daemon's close to finish in the driver.
-    exec 9< "$1"
+    # ('command': a failed redirection of exec itself would end this shell, which is init.)
+    command exec 9< "$1" || echo "$label: cannot hold $1 open"
     /moccd-capture-check control "$@" | sed "s/^/$label fault: /"
     fault_at=$(tracked /tmp/$label.log)
     wait_for released "$1" $pid 30 || echo "$label: the daemon still holds $1 30 s after the fault"
