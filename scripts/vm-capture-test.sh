@@ -461,10 +461,14 @@ boot() {
 # datagram last; no capture stamp later than its acquisition and the latency within the stall
 # timeout; with a fault a camera_lost alert, then sets with every camera again.
 field() { { grep -o " $2=[0-9]*" <<< "$1" || true; } | head -n 1 | cut -d= -f2; }
+last_line() { { grep "$1" <<< "$console_text" || true; } | tail -n 1; }  # of this run's console
+# failed WHY: one reason the run fails, said now and kept for the last line (the one a CI
+# summary shows).
+failures=()
+failed() { say "$of_round$1"; failures+=("$of_round$1"); }
 check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT (0 none, 1 a camera lost and back, 2 lost for good)
   local label=$1 frames=$2 full_mask=$3 fault=$4
   local result summary received csv problems=()
-  last_line() { { grep "$1" <<< "$console_text" || true; } | tail -n 1; }
   result=$(last_line "^MOCCD_VM_TRACKD $label ")
   summary=$(last_line "^$label daemon: moccd-trackd: summary:")
   received=$(last_line "^$label recv: moccd-recv: accepted=")
@@ -515,26 +519,23 @@ check_trackd() {  # LABEL FRAMES CAMERA_MASK FAULT (0 none, 1 a camera lost and 
   for p in "${problems[@]}"; do failed "$label: $p"; done
 }
 
-# failed WHY: one reason the round fails, said now and kept for the last line (the one a CI
-# summary shows).
-failures=()
-failed() { say "$1"; failures+=("$1"); }
 labels=(v4l2-single v4l2-multi)
 [ $with_libcamera -eq 0 ] || labels+=(libcamera-vimc libcamera-unplug)
 [ $with_libcamera -eq 1 ] || say "libcamera backend not built (no libcamera-dev): vimc part skipped"
 failed_rounds=0
 for round in $(seq 1 "$rounds"); do
   log="$work/console.log"
-  of=""
-  [ "$rounds" -eq 1 ] || { log="$work/console-$round.log"; of=", round $round of $rounds"; }
-  say "booting$of (log: $log)"
+  of_round=""
+  [ "$rounds" -eq 1 ] || { log="$work/console-$round.log"; of_round="round $round: "; }
+  say "${of_round}booting (log: $log)"
   boot "$log"
   finished=$(date +%s)
   console_text=$(tr -d '\r' < "$log")
   grep -E '^(camera |libcamera |libcamera-unplug|refused |unplug |fatal |silent |check failed|MOCCD_VM_(RESULT|TRACKD|DONE)|trackd-[a-z0-9]* (fault|daemon|recv|thread)|trackd-[a-z0-9]*: |(v4l2|libcamera)-[a-z]*: exit status)' \
     <<< "$console_text" || true
   before=${#failures[@]}
-  [ $qemu_status -eq 0 ] || failed "qemu exited with $qemu_status"
+  [ $qemu_status -ne 124 ] || failed "the VM was killed at its 240 s limit"
+  [ $qemu_status -eq 0 ] || [ $qemu_status -eq 124 ] || failed "qemu exited with $qemu_status"
   grep -q '^MOCCD_VM_DONE' <<< "$console_text" ||
     failed "the VM did not finish its script (last stage: $(grep -o 'MOCCD_VM_STAGE [^ ]*' <<< "$console_text" |
       tail -n 1 | cut -d' ' -f2))"
@@ -556,7 +557,11 @@ for round in $(seq 1 "$rounds"); do
 done
 
 outcome="passed"
-[ ${#failures[@]} -eq 0 ] || outcome="FAILED: $(printf '%s; ' "${failures[@]}" | head -c 400)"
+if [ ${#failures[@]} -gt 0 ]; then
+  outcome=$(printf '%s; ' "${failures[@]}")
+  outcome="FAILED: ${outcome:0:400}"
+  outcome=${outcome%; }
+fi
 [ "$rounds" -eq 1 ] || outcome="$outcome ($failed_rounds of $rounds rounds failed)"
 say "prepare $((prepared - started)) s, VM $((finished - prepared)) s: $outcome"
 [ ${#failures[@]} -eq 0 ] || { say "FAILED (console logs in $work)"; exit 1; }
