@@ -288,9 +288,12 @@ stage v4l2-multi
 count() { sed -n "s/.* $1=\([0-9]*\) .*/\1/p" "$2" | tail -n 1; }
 tracked() { count tracked "$1"; }
 alerts() { count alerts "$1"; }
+# proc_state DIR: the state letter of /proc/PID or /proc/PID/task/TID (R, S, D, Z, ...); the
+# name before it may hold spaces, so it is cut after its closing parenthesis.
+proc_state() { sed 's/.*) //' "$1/stat" 2> /dev/null | cut -d' ' -f1; }
 # running PID: the process has not exited (a zombie, exited but not yet waited for, has).
 running() {
-  state=$(sed 's/.*) //' /proc/$1/stat 2> /dev/null | cut -d' ' -f1)
+  state=$(proc_state /proc/$1)
   [ -n "$state" ] && [ "$state" != Z ]
 }
 exited() { ! running $pid; }  # the daemon of run_trackd
@@ -356,7 +359,7 @@ run_trackd() {
   elif [ $# -gt 0 ]; then
     # vivid brings a disconnected device back when its last open file is closed, but decides that
     # in each close without excluding the others': the setter and the daemon closing at once could
-    # each see the other still open, and the camera never came back (about one run in fifteen).
+    # each see the other still open, and the camera never came back (5 runs in about 55).
     # So this shell holds the device open across the fault and closes it last: after the daemon
     # has let go of it and a second has passed for the daemon's close to finish in the driver.
     # ('command': a failed redirection of exec itself would end this shell, which is init.)
@@ -378,7 +381,7 @@ run_trackd() {
   wait_for exited /dev/null $pid 30 ||
     { echo "$label: still running 30 s after SIGTERM, killed; its threads (name state wchan):"
       for t in /proc/$pid/task/*; do
-        echo "$label thread: $(cat $t/comm) $(sed 's/.*) //' $t/stat | cut -d' ' -f1) $(cat $t/wchan)"
+        echo "$label thread: $(cat $t/comm) $(proc_state $t) $(cat $t/wchan)"
       done
       kill -KILL $pid; }
   wait $pid
@@ -442,12 +445,13 @@ prepared=$(date +%s)
 
 # Boot. No network device, no reboot, a hard time limit; qemu never outlives this script.
 [ -n "${MOCCD_VM_PREPARE_ONLY:-}" ] && exit 0
+vm_limit_s=240  # for one run, which took 42 to 60 s here and 47 s in CI
 rounds=${MOCCD_VM_ROUNDS:-1}
 [[ "$rounds" =~ ^[1-9][0-9]*$ ]] || fail "MOCCD_VM_ROUNDS must be a positive whole number, not '$rounds'"
 # boot LOG: one run of the VM's script, its serial console in LOG; sets qemu_status.
 boot() {
   set +e
-  timeout --kill-after=5 240 qemu-system-x86_64 -m 512 -smp 1 -nographic -no-reboot -nic none \
+  timeout --kill-after=5 $vm_limit_s qemu-system-x86_64 -m 512 -smp 1 -nographic -no-reboot -nic none \
     -monitor none -serial stdio -kernel "$vmlinuz" -initrd "$initrd" \
     -append "console=ttyS0 quiet loglevel=3 panic=-1 rdinit=/init" < /dev/null > "$1" 2>&1
   qemu_status=$?
@@ -534,13 +538,13 @@ for round in $(seq 1 "$rounds"); do
   grep -E '^(camera |libcamera |libcamera-unplug|refused |unplug |fatal |silent |check failed|MOCCD_VM_(RESULT|TRACKD|DONE)|trackd-[a-z0-9]* (fault|daemon|recv|thread)|trackd-[a-z0-9]*: |(v4l2|libcamera)-[a-z]*: exit status)' \
     <<< "$console_text" || true
   before=${#failures[@]}
-  [ $qemu_status -ne 124 ] || failed "the VM was killed at its 240 s limit"
+  [ $qemu_status -ne 124 ] || failed "the VM was killed at its $vm_limit_s s limit"
   [ $qemu_status -eq 0 ] || [ $qemu_status -eq 124 ] || failed "qemu exited with $qemu_status"
   grep -q '^MOCCD_VM_DONE' <<< "$console_text" ||
     failed "the VM did not finish its script (last stage: $(grep -o 'MOCCD_VM_STAGE [^ ]*' <<< "$console_text" |
       tail -n 1 | cut -d' ' -f2))"
   for label in "${labels[@]}"; do
-    line=$({ grep "^MOCCD_VM_RESULT $label " <<< "$console_text" || true; } | tail -n 1)
+    line=$(last_line "^MOCCD_VM_RESULT $label ")
     case "$line" in
       *" PASS "*) ;;
       "") failed "no result for $label" ;;
