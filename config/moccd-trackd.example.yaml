@@ -86,6 +86,9 @@ health:
   stall_timeout_ms: 500        # no tracking result this long: a datagram with state lost goes out;
                                # a thread stuck this long also withholds systemd's watchdog
   status_interval_ms: 1000     # status line to stderr (the journal) and systemd's STATUS
+  camera_back_sets: 30         # a camera missing from a set raises a camera_lost alert at once; after
+                               # that only once it was in this many sets in a row again, so a camera
+                               # that comes and goes alerts once, not every set
   # Before the tracker, a camera is left out of a frame set (the state degrades; counted on the
   # status line) when it repeats its previous image exactly (frozen), when it was exposed apart
   # from the others, or when its image has no spatial structure (i.i.d. noise, constant):

@@ -26,7 +26,7 @@ void check_accepted(const moccd::daemon::DaemonConfig& c) {
   if (!(t.nominal_frame_interval > 0) || !std::isfinite(t.nominal_frame_interval)) broken("frame interval");
   if (!t.prior_sigma.allFinite() || !t.initial_sigma.allFinite()) broken("sigmas");
   if (!c.initial_pose.allFinite()) broken("initial pose");
-  if (c.stall_timeout_ms < 20 || c.status_interval_ms < 100) broken("health intervals");
+  if (c.stall_timeout_ms < 20 || c.status_interval_ms < 100 || c.camera_back_sets < 1) broken("health intervals");
   // max_skew_ns 0: health.max_skew_ms not given (the screen follows the pairing); given, at least 10 us.
   if (!(c.screen.min_tile_correlation >= 0 && c.screen.min_tile_correlation <= 0.95) ||
       (c.screen.max_skew_ns != 0 && c.screen.max_skew_ns < 10000))

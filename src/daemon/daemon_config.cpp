@@ -186,10 +186,13 @@ void read_config(ConfigReader& r, const YAML::Node& root, DaemonConfig& c) {
     if (o["session_file"]) r.path(o["session_file"], "output.session_file", c.session_file, sizeof c.session_file);
   }
   if (const YAML::Node h = root["health"]) {
-    r.known_keys(h, "health", {"stall_timeout_ms", "status_interval_ms", "min_image_structure", "max_skew_ms"});
+    r.known_keys(h, "health", {"stall_timeout_ms", "status_interval_ms", "camera_back_sets", "min_image_structure",
+                                 "max_skew_ms"});
     if (h["stall_timeout_ms"]) c.stall_timeout_ms = r.integer(h["stall_timeout_ms"], "health.stall_timeout_ms", 20, 60000);
     if (h["status_interval_ms"])
       c.status_interval_ms = r.integer(h["status_interval_ms"], "health.status_interval_ms", 100, 60000);
+    if (h["camera_back_sets"])
+      c.camera_back_sets = r.integer(h["camera_back_sets"], "health.camera_back_sets", 1, 100000);
     if (h["min_image_structure"])
       c.screen.min_tile_correlation = r.real(h["min_image_structure"], "health.min_image_structure", 0, 0.95);
     if (h["max_skew_ms"])

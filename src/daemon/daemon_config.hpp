@@ -74,6 +74,9 @@ struct DaemonConfig {
   // health
   int stall_timeout_ms = 500;    // no tracking result for this long: a lost datagram goes out
   int status_interval_ms = 1000;
+  // After a camera_lost alert, the sets in a row the camera must be in again before its next
+  // absence is alerted (health_rules.hpp): one second at the head's 30 fps.
+  int camera_back_sets = 30;
   // The camera screen before the tracker (hal/camera_screen.hpp): health.min_image_structure is
   // its min_tile_correlation (0: off), health.max_skew_ms its max_skew_ns. Without max_skew_ms
   // (max_skew_ns 0) the screen follows the capture source's pairing tolerance, which the

@@ -121,8 +121,7 @@ void Pipeline::release_returned() {
 }
 
 void Pipeline::capture_loop() {
-  bool was_present[capacity::kMaxCameras] = {};
-  bool first = true;
+  CameraLossAlerts camera_losses(config_.camera_back_sets);
   std::uint64_t errors_seen = source_->stats().errors;
   while (!stop_.load(std::memory_order_acquire)) {
     release_returned();
@@ -159,14 +158,13 @@ void Pipeline::capture_loop() {
     last_arrival_ns_.store(now, std::memory_order_release);
     frames_captured_.fetch_add(1, std::memory_order_relaxed);
     // A camera of the tracker's mask that delivered before and does not now: it died or went
-    // dark. The stream says lost at once; the tracker then decides on the cameras left.
-    for (int c = 0; c < set->camera_count; ++c) {
-      const bool used = (config_.tracker.camera_mask >> c) & 1u;
-      if (used && !first && was_present[c] && !set->cameras[c].present)
-        camera_alert_.store(true, std::memory_order_release);
-      was_present[c] = set->cameras[c].present;
-    }
-    first = false;
+    // dark. The stream says lost at once (once per loss, health_rules.hpp); the tracker then
+    // decides on the cameras left.
+    std::uint32_t present = 0;
+    for (int c = 0; c < set->camera_count; ++c)
+      if (set->cameras[c].present) present |= 1u << c;
+    if (camera_losses.on_set(present, config_.tracker.camera_mask))
+      camera_alert_.store(true, std::memory_order_release);
 
     const FrameItem item{set, now};
     if (!frames_.push(item)) {

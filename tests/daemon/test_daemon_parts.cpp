@@ -155,6 +155,7 @@ TEST(DaemonConfig, TheExampleIsValid) {
   LONGS_EQUAL(48, config.tracker.moccd.samples_per_camera);
   STRCMP_EQUAL("/etc/moccd/moccd.key", config.key_file);
   LONGS_EQUAL(500, config.stall_timeout_ms);
+  LONGS_EQUAL(30, config.camera_back_sets);
   // The example states the camera screen's defaults.
   DOUBLES_EQUAL(hal::kDefaultMinTileCorrelation, config.screen.min_tile_correlation, 0);
   // No max_skew_ms: the screen follows the pairing, half the 33.3 ms interval at 30 fps.
@@ -282,6 +283,8 @@ TEST(DaemonConfig, ValuesOutOfRangeAreNamed) {
   STRCMP_CONTAINS("initial_pose: must be a list of 9 numbers", error.c_str());
   CHECK(!ok(load_text("version: 1\nhealth:\n  stall_timeout_ms: fast\n", config, error)));
   STRCMP_CONTAINS("health.stall_timeout_ms: must be an integer", error.c_str());
+  CHECK(!ok(load_text("version: 1\nhealth:\n  camera_back_sets: 0\n", config, error)));
+  STRCMP_CONTAINS("health.camera_back_sets: must be in [1, 100000]", error.c_str());
   CHECK(!ok(load_text("version: 1\nhealth:\n  min_image_structure: 1.5\n", config, error)));
   STRCMP_CONTAINS("health.min_image_structure", error.c_str());
   CHECK(!ok(load_text("version: 1\nhealth:\n  max_skew_ms: 0\n", config, error)));

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End to end on this machine, over 127.0.0.1 only: moccd-trackd replays a sequence with the file
 # HAL and moccd-recv verifies the stream; then forged and corrupted datagrams are sent to the
-# receiver; then the daemon runs endlessly and is stopped with SIGTERM; then a camera dies.
+# receiver; then the daemon runs endlessly and is stopped with SIGTERM; then a camera dies; then a
+# camera comes and goes.
 # Usage: host_end_to_end.sh MOCCD_TRACKD MOCCD_RECV
 set -euo pipefail
 trackd="$1"
@@ -153,5 +154,37 @@ frame_before=$(awk -F, -v row="$alert_row" 'NR - 1 == row { print $3 }' "$work/d
 [ "$frame_before" -ge 29 ] && [ "$frame_before" -le 30 ] || fail "alert came after frame $frame_before, not after 29 or 30"
 awk -F, 'NR > 1 && $3 >= 30 && $8 == "none" && int($39) % 4 >= 2 { exit 1 }' "$work/dies.csv" \
   || fail "camera 1 reported present after it died"
+
+echo "--- 7. a camera that comes and goes: one alert per loss, not one per missing frame"
+# Camera 1 misses half its frames in 20..39 (a loose contact), is steady in 40..59, and misses
+# 60 and 61 (a new loss: it was back for 20 sets, more than camera_back_sets).
+cat > "$work/flaps.yaml" <<YAML
+version: 1
+file:
+  playback: lockstep
+  faults:
+    - {kind: missing, camera: 1, first_frame: 20, last_frame: 39, probability: 0.5}
+    - {kind: missing, camera: 1, first_frame: 60, last_frame: 61}
+health:
+  camera_back_sets: 10
+YAML
+start_receiver flaps --until-shutdown --quiet --csv "$work/flaps.csv"
+"$trackd" --replay "$work/seq" --config "$work/flaps.yaml" --key "$work/key" \
+  --destination "127.0.0.1:$port" 2> "$work/flaps_trackd.log" &
+trackd_pid=$!
+pids+=("$trackd_pid")
+wait_pid "$trackd_pid" "$replay_timeout" || fail "daemon failed with a flapping camera"
+wait_pid "$recv_pid" 5
+# From the poses: the frames camera 1 missed, and the first of them in each loss.
+read -r missed first_miss < <(awk -F, 'NR > 1 && $8 == "none" && int($39) % 4 < 2 && $3 < 40 {
+    if (!n++) first = $3 } END { print n + 0, first + 0 }' "$work/flaps.csv")
+[ "$missed" -ge 5 ] || fail "camera 1 missed only $missed frames in 20..39: the fault plan did not flap"
+alerts=$(awk -F, '$8 == "camera_lost" { printf "%s ", $3 }' "$work/flaps.csv")
+# An alert carries the frame before it: the last one tracked when the loss was seen.
+[ "$(wc -w <<< "$alerts")" = 2 ] || fail "camera_lost alerts after frames: $alerts; $missed missed frames, 2 losses"
+read -r first_alert second_alert <<< "$alerts"
+[ "$first_alert" -ge $((first_miss - 1)) ] && [ "$first_alert" -le "$first_miss" ] ||
+  fail "the first alert came after frame $first_alert, the first missed frame was $first_miss"
+[ "$second_alert" -ge 59 ] && [ "$second_alert" -le 60 ] || fail "the second alert came after frame $second_alert, not 59 or 60"
 
 echo "PASS: daemon end to end"
