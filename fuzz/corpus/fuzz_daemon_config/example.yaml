@@ -67,3 +67,4 @@ output:
 health:
   stall_timeout_ms: 500        # no tracking result this long: a datagram with state lost goes out
   status_interval_ms: 1000     # status line to stderr (the journal) and systemd's STATUS
+  camera_back_sets: 30
