@@ -76,6 +76,11 @@ struct TrackerConfig {
   // Past it the state is lost and no pose valid, while the filters go on following the fits, so
   // the first strong fit resumes the track. 0: every weak fit is lost.
   Real max_weak_seconds = 0.5;
+  // Whether the weak fits of the first max_weak_seconds after init are valid, the coarse initial
+  // pose standing in for a strong fit. Off: the coarse pose is a guess made before any image (the
+  // head may start with nobody in view), so nothing vouches for a weak fit until a strong one.
+  // A VM run reported valid poses on a camera test pattern that way (weak fits, 0.42 and 0.50).
+  bool weak_valid_at_start = false;
 
   // While lost the filters coast on their predictions for coast_frames frames, then the bank is
   // re-initialised from `reinitialisation` every frame until a fit is acceptable again.
@@ -145,7 +150,7 @@ class Tracker {
   bool have_timestamp_ = false;
   std::uint32_t bad_frames_ = 0;
   Real frame_interval_ = 0;  // of this frame, from predict()
-  Real weak_seconds_ = 0;    // frame time since the last strong fit, while the fits are weak
+  Real weak_seconds_ = 0;    // frame time since the last strong fit (or init), while the fits are weak
 };
 
 }  // namespace moccd

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "moccd/angles.hpp"
 
@@ -78,7 +79,8 @@ Status Tracker::init(const TrackerConfig& config, const Rig& rig, const PersonDi
   have_last_good_ = false;
   have_timestamp_ = false;
   bad_frames_ = 0;
-  weak_seconds_ = 0;  // the coarse pose stands in for a strong fit: the first fits may be weak
+  // Off: as if the last strong fit were long ago, so a weak fit is valid only after a strong one.
+  weak_seconds_ = config.weak_valid_at_start ? 0 : std::numeric_limits<Real>::infinity();
   reinitialise(initial_pose_);
   return Status::kOk;
 }

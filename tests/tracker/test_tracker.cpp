@@ -220,3 +220,37 @@ TEST(TrackerLoop, WeakFitsKeepThePoseValidOnlyForALimitedTime) {
   // after it on the host).
   CHECK_TEXT(back_within_1cm >= 0 && back_within_1cm <= first_clean + 8, std::to_string(back_within_1cm).c_str());
 }
+
+TEST(TrackerLoop, WeakFitsBeforeTheFirstStrongOneAreNotValidUnlessAskedFor) {
+  // The hand covered from the first frame: weak fits from the start, nothing strong behind them.
+  const int first_clean = 8, frames = 14;
+  SilhouetteSequence seq(frames, screw_pose, 100);
+  for (int f = 0; f < first_clean; ++f) cover_hand(seq.rig, seq.person, seq.truth[f], seq.frames[f]);
+  for (const bool at_start : {false, true}) {
+    TrackerConfig config;
+    config.degraded_confirmation = 0.2;  // the covered fits are acceptable, as above
+    config.weak_valid_at_start = at_start;
+    Tracker tracker;
+    Message error;
+    CHECK_TRUE(ok(tracker.init(config, seq.rig, seq.person, coarse_start(seq.truth[0]), error)));
+    int weak = 0, weak_valid = 0;
+    for (int f = 0; f < frames; ++f) {
+      TrackOutput out;
+      CHECK_TRUE(ok(tracker.step(f, frame_stamp(f), seq.frames[f].views, out)));
+      const std::string where = std::string(at_start ? "at start " : "") + "frame " + std::to_string(f) + " " +
+                                track_state_name(out.state) + " confirmation " + std::to_string(out.confirmation);
+      if (f < first_clean) {
+        // Fewer covered frames than max_weak_seconds holds (12 at 25 fps).
+        CHECK_TEXT(out.confirmation >= config.degraded_confirmation &&
+                       out.confirmation < config.tracking_confirmation, where.c_str());
+        ++weak;
+        weak_valid += out.pose_valid ? 1 : 0;
+        CHECK_TEXT(out.pose_valid == (out.state == TrackState::kDegraded), where.c_str());
+      } else if (f >= first_clean + 2) {
+        CHECK_TEXT(out.state == TrackState::kTracking && out.pose_valid, where.c_str());
+      }
+    }
+    LONGS_EQUAL(first_clean, weak);
+    LONGS_EQUAL(at_start ? first_clean : 0, weak_valid);
+  }
+}

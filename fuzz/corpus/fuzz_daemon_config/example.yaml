@@ -50,6 +50,8 @@ tracker:
   tracking_confirmation: 0.6   # confirmation for state tracking
   degraded_confirmation: 0.4   # below this a frame is bad: state lost, no valid pose
   max_weak_seconds: 0.5        # weak fits (below tracking_confirmation) stay valid this long after a strong one
+  weak_valid_at_start: false   # true: the coarse initial pose counts as a strong fit, so weak fits
+                               # right after start are valid too (false: only after a strong fit)
   coast_frames: 2              # frames the filters coast on predictions before re-initialising
   reinitialisation: last_good  # last_good | coarse_pose
   nominal_fps: 25              # frame interval assumed when timestamps are missing or out of order
