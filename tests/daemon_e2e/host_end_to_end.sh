@@ -26,6 +26,12 @@ start_receiver() {  # start_receiver NAME [options]: sets recv_pid and port
   port=$(cat "$work/$name.port")
 }
 
+start_trackd() {  # start_trackd CONFIG LOG: a replay of the sequence to the receiver's port; sets trackd_pid
+  "$trackd" --replay "$work/seq" --config "$1" --key "$work/key" --destination "127.0.0.1:$port" 2> "$2" &
+  trackd_pid=$!
+  pids+=("$trackd_pid")
+}
+
 echo "--- 1. replay: every frame arrives, sequence numbers gap-free"
 start_receiver replay --until-shutdown --quiet --csv "$work/replay.csv" --raw "$work/replay.raw"
 "$trackd" --replay "$work/seq" --key "$work/key" --destination "127.0.0.1:$port" 2> "$work/trackd.log" &
@@ -109,10 +115,7 @@ health:
   status_interval_ms: 200
 YAML
 start_receiver term --until-shutdown --quiet --csv "$work/term.csv"
-"$trackd" --replay "$work/seq" --config "$work/loop.yaml" --key "$work/key" \
-  --destination "127.0.0.1:$port" 2> "$work/term_trackd.log" &
-trackd_pid=$!
-pids+=("$trackd_pid")
+start_trackd "$work/loop.yaml" "$work/term_trackd.log"
 # Timed from readiness, and stopped only once frames flow, so that a slow build's long init and
 # first frames count for nothing.
 wait_for_line "$work/term_trackd.log" "moccd-trackd: running:" "$replay_timeout" || fail "the looping daemon did not start"
@@ -139,10 +142,7 @@ file:
     - {kind: missing, camera: 1, first_frame: 30}
 YAML
 start_receiver dies --until-shutdown --quiet --csv "$work/dies.csv"
-"$trackd" --replay "$work/seq" --config "$work/dies.yaml" --key "$work/key" \
-  --destination "127.0.0.1:$port" 2> "$work/dies_trackd.log" &
-trackd_pid=$!
-pids+=("$trackd_pid")
+start_trackd "$work/dies.yaml" "$work/dies_trackd.log"
 wait_pid "$trackd_pid" "$replay_timeout" || fail "daemon failed with a dead camera"
 wait_pid "$recv_pid" 5
 # The alert follows the last frame with camera 1 within one datagram or two.
@@ -169,10 +169,7 @@ health:
   camera_back_sets: 10
 YAML
 start_receiver flaps --until-shutdown --quiet --csv "$work/flaps.csv"
-"$trackd" --replay "$work/seq" --config "$work/flaps.yaml" --key "$work/key" \
-  --destination "127.0.0.1:$port" 2> "$work/flaps_trackd.log" &
-trackd_pid=$!
-pids+=("$trackd_pid")
+start_trackd "$work/flaps.yaml" "$work/flaps_trackd.log"
 wait_pid "$trackd_pid" "$replay_timeout" || fail "daemon failed with a flapping camera"
 wait_pid "$recv_pid" 5
 # From the poses: the frames camera 1 missed, and the first of them in each loss.
