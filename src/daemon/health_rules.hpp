@@ -67,9 +67,9 @@ class CameraLossAlerts {
 
  private:
   struct Camera {
-    int run = 0;            // sets in a row it was in, up to back_sets_
-    bool armed = false;     // its next absence is alerted
-    bool lost_before = false;
+    int run = 0;               // sets in a row it was in, up to back_sets_
+    bool armed = false;        // its next absence is alerted
+    bool lost_before = false;  // alerted once: arming again takes back_sets_ sets in a row
   };
   int back_sets_;
   Camera cameras_[capacity::kMaxCameras];
