@@ -5,10 +5,11 @@ Usage: scripts/trace-report.py TRACE.csv SUITE_DIR
 
 Prints, over all frames with ground truth: the share of frames whose worst point is within 6 and
 12 cm; the frames reported valid (tracking or degraded) while more than 12 cm off (the safety
-figure of issue 11); and per sequence the frames more than 12 cm off, the median error of p1 along
-the depth axis of camera 0 (the axis a small-baseline rig sees worst) and the median error of the
-hand's tilt out of the image plane (which decides p3 on such a rig). SUITE_DIR holds the
-sequences (ground truth and rig) the trace was made on.
+figure of issue 11) and those valid within 12 and 6 cm (what a stricter validity gives up); and
+per sequence the frames more than 12 cm off, the median error of p1 along the depth axis of
+camera 0 (the axis a small-baseline rig sees worst) and the median error of the hand's tilt out
+of the image plane (which decides p3 on such a rig). SUITE_DIR holds the sequences (ground truth
+and rig) the trace was made on.
 """
 import csv
 import math
@@ -50,7 +51,8 @@ def main():
     trace_path, suite = sys.argv[1], sys.argv[2]
     rows = list(csv.DictReader(open(trace_path)))
     per_sequence = {}
-    totals = {"frames": 0, "within6": 0, "within12": 0, "valid_off": {"tracking": 0, "degraded": 0}}
+    totals = {"frames": 0, "within6": 0, "within12": 0, "valid_off": {"tracking": 0, "degraded": 0},
+              "valid_within12": 0, "valid_within6": 0}
     cache = {}
     for row in rows:
         if not row["error_p1_m"]:
@@ -67,8 +69,12 @@ def main():
         totals["frames"] += 1
         totals["within6"] += worst < 0.06
         totals["within12"] += worst < 0.12
-        if worst > 0.12 and row["pose_valid"] == "1":
-            totals["valid_off"][row["state"]] += 1
+        if row["pose_valid"] == "1":
+            if worst > 0.12:
+                totals["valid_off"][row["state"]] += 1
+            else:
+                totals["valid_within12"] += 1
+                totals["valid_within6"] += worst < 0.06
         s = per_sequence.setdefault(name, {"frames": 0, "off": 0, "depth": [], "hand_tilt": []})
         s["frames"] += 1
         s["off"] += worst > 0.12
@@ -79,6 +85,7 @@ def main():
           (totals["frames"], 100.0 * totals["within6"] / n, 100.0 * totals["within12"] / n))
     print("reported valid while more than 12 cm off: %d (tracking %d, degraded %d)" %
           (sum(totals["valid_off"].values()), totals["valid_off"]["tracking"], totals["valid_off"]["degraded"]))
+    print("reported valid within 12 cm: %d (within 6 cm: %d)" % (totals["valid_within12"], totals["valid_within6"]))
     print("%-28s %6s %6s %18s %20s" % ("sequence", "frames", ">12cm", "p1 depth err [cm]", "hand tilt err [deg]"))
     for name in sorted(per_sequence):
         s = per_sequence[name]

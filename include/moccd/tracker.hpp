@@ -150,7 +150,8 @@ class Tracker {
   bool have_timestamp_ = false;
   std::uint32_t bad_frames_ = 0;
   Real frame_interval_ = 0;  // of this frame, from predict()
-  Real weak_seconds_ = 0;    // frame time since the last strong fit (or init), while the fits are weak
+  Real weak_seconds_ = 0;    // frame time since the last strong fit (init counts as one only
+                             // with weak_valid_at_start), while the fits are weak
 };
 
 }  // namespace moccd

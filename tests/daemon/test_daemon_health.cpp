@@ -23,6 +23,14 @@ int alerts_for(CameraLossAlerts& rule, std::uint32_t present, int sets, std::uin
   for (int i = 0; i < sets; ++i) alerts += rule.on_set(present, used) ? 1 : 0;
   return alerts;
 }
+
+// Alerts given for `sets` sets whose presence masks cycle through `masks`.
+template <int N>
+int alerts_cycling(CameraLossAlerts& rule, const std::uint32_t (&masks)[N], int sets) {
+  int alerts = 0;
+  for (int i = 0; i < sets; ++i) alerts += rule.on_set(masks[i % N], kUsedAll) ? 1 : 0;
+  return alerts;
+}
 }  // namespace
 
 TEST_GROUP(HealthRules) {};
@@ -114,8 +122,7 @@ TEST(HealthRules, CamerasThatTakeTurnsAreAlertedOnceEach) {
   CameraLossAlerts rule(kBackSets);
   alerts_for(rule, kAll, 10);
   const std::uint32_t turns[] = {0b101, 0b011, 0b110};
-  int alerts = 0;
-  for (int i = 0; i < 3 * 360; ++i) alerts += rule.on_set(turns[i % 3], kUsedAll) ? 1 : 0;
+  int alerts = alerts_cycling(rule, turns, 3 * 360);
   LONGS_EQUAL(3, alerts);  // camera 1, 2, 0 at their first miss
   // A full set now and then does not re-arm them; a steady second does.
   for (int i = 0; i < 100; ++i) alerts += rule.on_set(i % 10 == 0 ? kAll : turns[i % 3], kUsedAll) ? 1 : 0;
@@ -128,7 +135,5 @@ TEST(HealthRules, BackSetsOfOneAlertsEveryNewAbsenceAsBefore) {
   CameraLossAlerts rule(1);
   LONGS_EQUAL(0, alerts_for(rule, kAll, 3));
   const std::uint32_t flicker[] = {0b011, kAll};
-  int alerts = 0;
-  for (int i = 0; i < 20; ++i) alerts += rule.on_set(flicker[i % 2], kUsedAll) ? 1 : 0;
-  LONGS_EQUAL(10, alerts);
+  LONGS_EQUAL(10, alerts_cycling(rule, flicker, 20));
 }
