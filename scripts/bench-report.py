@@ -11,6 +11,9 @@ import re
 import statistics
 
 UNIT = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+# How far apart the frame benchmark's medians at the start and the end of a run may lie before the
+# report says the host's speed moved during it.
+HOST_MOVED = 0.10
 
 
 def read_keys(path):
@@ -175,6 +178,11 @@ def main():
     d = args.dir
     meta = read_keys(os.path.join(d, "meta.txt"))
     bench = Bench(os.path.join(d, "bench.json"))
+    frame3_cpu = bench.seconds("BM_TrackerFrame/3", "cpu", "frames")
+    # The same benchmark rerun at the end (bench.sh): whether the host's speed held during the run.
+    end_path = os.path.join(d, "bench-end.json")
+    frame3_end = Bench(end_path).seconds("BM_TrackerFrame/3", "cpu", "frames") if os.path.exists(end_path) else []
+    med_end = spread(frame3_end)
     ctx = bench.context
     long_run = read_keys(os.path.join(d, "long_run.txt"))
     aarch64 = read_keys(os.path.join(d, "aarch64.3.txt"))
@@ -210,6 +218,18 @@ def main():
       "figure compared with the targets, except where wall time is the point (the long run's jitter, the "
       "parallel speedup). This is a virtual machine: time the hypervisor gives to other guests can still "
       "count as CPU time, so even the CPU times move with the load; the instruction counts do not.")
+    start = spread(frame3_cpu)
+    if start and med_end:
+        # A steady host keeps the repetitions' medians within a few per cent of each other (the
+        # spread of five repetitions here is 2 to 5 %); more than HOST_MOVED apart, it did not hold.
+        moved = abs(med_end[0] / start[0] - 1) > HOST_MOVED
+        w(f"- The host's speed during the run: the three-filter frame benchmark (`BM_TrackerFrame/3`) took "
+          f"{fmt_spread(frame3_cpu)} CPU a frame at the start and {fmt_spread(frame3_end)} at the end, "
+          f"{100 * (med_end[0] / start[0] - 1):+.0f} %, the same code on the same input. "
+          + (f"The medians differ by more than {100 * HOST_MOVED:.0f} %: the host's speed moved during the run, "
+             "and the times below carry that move (the load average does not see the hypervisor's other "
+             "guests; the instruction counts do not move)."
+             if moved else f"The medians are within {100 * HOST_MOVED:.0f} %: the host's speed held."))
     w(f"- Compiler: {meta.get('compiler', '?')}; flags of the core (host preset, Release): `{flags}`.")
     w(f"- Google Benchmark {meta.get('benchmark_library', '?')} (Debian's package, itself built as "
       f"'{ctx.get('library_build_type', '?')}'; that concerns the harness, not the code measured), "
@@ -223,7 +243,6 @@ def main():
     w("")
 
     # --- Targets ---
-    frame3_cpu = bench.seconds("BM_TrackerFrame/3", "cpu", "frames")
     frame3_wall = bench.seconds("BM_TrackerFrame/3", "real", "frames")
     # One more iteration: the slope of CPU time against window pixels over the fits with 1, 2 and 4
     # iterations. On this shared VM a repetition is sometimes slowed as a whole (neighbours), so the
@@ -260,9 +279,16 @@ def main():
         screen = spread(bench.seconds("BM_CameraScreen/0", "cpu"))
         screen_text = (f"; the daemon's camera screen adds {fmt_time(screen[0])} CPU a set before it "
                        "(`BM_CameraScreen/0`, under Every benchmark)" if screen else "")
+        verdict = 'yes' if med[0] <= 5e-3 else f'no, {med[0] / 5e-3:.1f} times the target'
+        end_text = ""
+        if med_end:
+            end_text = (f"; the same benchmark at the end of the run: {fmt_spread(frame3_end)}, "
+                        f"{100 * (med_end[0] / med[0] - 1):+.0f} %")
+            if abs(med_end[0] / med[0] - 1) > HOST_MOVED and (med_end[0] <= 5e-3) != (med[0] <= 5e-3):
+                verdict += (f" (at the end of the run {'yes' if med_end[0] <= 5e-3 else 'no'}: "
+                            "the host's speed moved, see Machine and build)")
         w(f"| median frame time <= 5 ms (aim 2 ms) | {fmt_spread(frame3_cpu)} CPU a frame (wall {fmt_spread(frame3_wall)}; "
-          f"`Tracker::step`{screen_text}) "
-          f"| {'yes' if med[0] <= 5e-3 else f'no, {med[0] / 5e-3:.1f} times the target'} |")
+          f"`Tracker::step`{screen_text}{end_text}) | {verdict} |")
     if slopes:
         m = slopes["fastest"]
         # A fit with more iterations that took less time says the run was disturbed (or the fits

@@ -182,6 +182,15 @@ if [ "$aarch64" = 1 ]; then
   fi
 fi
 
+# The headline benchmark once more, last: on a shared VM the host's speed can move between runs
+# and within one while the load average stays low (a run here measured 5.6 ms a frame, and 3.9 ms
+# fifteen minutes later with the same instruction counts). The two samples, at the start and the
+# end of the run, show whether it moved during this one.
+echo "bench: the frame benchmark again, at the end of the run"
+"$bin/moccd-bench/moccd-bench" --sequence="$frames" --benchmark_repetitions="$repetitions" \
+  --benchmark_min_time=0.5 --benchmark_filter='^BM_TrackerFrame/3$' \
+  --benchmark_out="$out/bench-end.json" --benchmark_out_format=json > "$out/bench-end.txt" 2>> "$out/bench.err"
+
 {
   echo "aarch64_status=$aarch64_status"
   echo "cpu_model=$(lscpu | sed -n 's/^Model name: *//p' | head -n 1)"
