@@ -67,6 +67,8 @@ tracker:
   max_weak_seconds: 0.5        # weak fits (below tracking_confirmation) stay valid this long after a strong one
   weak_valid_at_start: false   # true: the coarse initial pose counts as a strong fit, so weak fits
                                # right after start are valid too (false: only after a strong fit)
+  min_hand_view_angle: 0.349   # radians; a fit whose hand is seen this nearly end-on by every
+                               # camera is not valid: its fingertip is not seen (0: off)
   coast_frames: 2              # frames the filters coast on predictions before re-initialising
   reinitialisation: last_good  # last_good | coarse_pose
   nominal_fps: 25              # frame interval assumed when timestamps are missing or out of order

@@ -82,6 +82,16 @@ struct TrackerConfig {
   // A VM run reported valid poses on a camera test pattern that way (weak fits, 0.42 and 0.50).
   bool weak_valid_at_start = false;
 
+  // A fit whose hand lies within this angle (radians) of the line of sight to the wrist of every
+  // camera that delivered an image is never valid, whatever its confirmation (state lost; the
+  // filters follow it as they follow a weak fit). Seen so nearly end-on, the hand projects at
+  // most sin(angle) of its length, at 20 degrees a third: for a 13 to 19 cm hand some 4 to 6.5 cm,
+  // shorter than the 8 cm a palm is broad, so its outline is a blob with no direction, and nothing
+  // in the images says where along the line of sight the fingertip lies. It is also where the fits
+  // end when they shorten a hand they cannot follow (docs/moccd.md, "A hand seen end-on").
+  // 0: off.
+  Real min_hand_view_angle = 0.349;  // 20 degrees
+
   // While lost the filters coast on their predictions for coast_frames frames, then the bank is
   // re-initialised from `reinitialisation` every frame until a fit is acceptable again.
   int coast_frames = 2;

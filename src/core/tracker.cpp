@@ -8,6 +8,26 @@
 #include "moccd/angles.hpp"
 
 namespace moccd {
+namespace {
+
+// Whether some camera that delivered an image sees the hand of phi at more than min_angle from its
+// line of sight to the wrist (TrackerConfig::min_hand_view_angle).
+bool hand_seen_from_the_side(const Phi& phi, const PersonDimensions& person, const Rig& rig,
+                             const ImageView images[], Real min_angle) {
+  if (!(min_angle > 0)) return true;
+  const LimbGeometry<Real> g = limb_geometry<Real>(phi, person);
+  const Real min_sine = std::sin(min_angle);
+  for (int c = 0; c < rig.camera_count; ++c) {
+    if (!images[c].valid()) continue;
+    const Vec3 view = g.p2 - rig.cameras[c].center_world();
+    const Real view_length = view.norm();
+    // The hand axis is a unit vector: |view x axis| / |view| is the sine of the angle between them.
+    if (view_length > 0 && view.cross(g.hand_axis).norm() > min_sine * view_length) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 Status Tracker::init(const TrackerConfig& config, const Rig& rig, const PersonDimensions& person,
                      const Phi& initial_pose, Message& error) {
@@ -45,9 +65,10 @@ Status Tracker::init(const TrackerConfig& config, const Rig& rig, const PersonDi
   }
   if (!(config.degraded_confirmation <= config.tracking_confirmation) || config.coast_frames < 0 ||
       !(config.nominal_frame_interval > 0) || !(config.max_weak_seconds >= 0) ||
-      !std::isfinite(config.max_weak_seconds)) {
-    error.set("tracker: confirmation thresholds, coast_frames, max_weak_seconds or the frame "
-              "interval are invalid");
+      !std::isfinite(config.max_weak_seconds) || !(config.min_hand_view_angle >= 0) ||
+      !(config.min_hand_view_angle < kPi / 2)) {
+    error.set("tracker: confirmation thresholds, coast_frames, max_weak_seconds, min_hand_view_angle "
+              "(0 to pi/2) or the frame interval are invalid");
     return Status::kInvalidArgument;
   }
   const Status noise = validate_kinematic_noise(config.noise);
@@ -175,14 +196,18 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
   // degraded_confirmation <= tracking_confirmation (init checks it), so a strong fit is acceptable.
   const bool usable = decision.winner >= 0 && reported.usable();
   const bool acceptable = usable && reported.confirmation >= config_.degraded_confirmation;
-  const bool strong = usable && reported.confirmation >= config_.tracking_confirmation;
+  // A hand seen end-on hides the fingertip: such a fit is not strong, and not valid even as a weak
+  // fit shortly after a strong one.
+  const bool hand_seen =
+      hand_seen_from_the_side(reported.mean, person_, rig_, enabled, config_.min_hand_view_angle);
+  const bool strong = usable && reported.confirmation >= config_.tracking_confirmation && hand_seen;
   const bool confirmed = strong && reported.cameras_used == enabled_cameras_;
   weak_seconds_ = strong ? 0 : weak_seconds_ + frame_interval_;
-  const bool weak_too_long = acceptable && !strong && weak_seconds_ > config_.max_weak_seconds;
+  const bool unvouched = acceptable && (!hand_seen || (!strong && weak_seconds_ > config_.max_weak_seconds));
 
   if (acceptable) {
-    // A weak fit held too long still moves the filters (it is the best the images say), but
-    // nothing vouches for it, so it is not reported valid.
+    // A weak fit held too long, or one with the hand end-on, still moves the filters (it is the
+    // best the images say), but nothing vouches for it, so it is not reported valid.
     for (int i = 0; i < config_.model_count; ++i) {
       if (!ok(filters_[i].update(reported.mean, reported.cov))) {
         filters_[i].reset(reported.mean, initial_cov_);
@@ -194,10 +219,10 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
     // strong fit instead changed the recognition by chance and gained nothing (docs/moccd.md).
     last_good_ = reported.mean;
     have_last_good_ = true;
-    out.state = weak_too_long ? TrackState::kLost
+    out.state = unvouched ? TrackState::kLost
                 : confirmed   ? TrackState::kTracking
                               : TrackState::kDegraded;
-    out.pose_valid = !weak_too_long;
+    out.pose_valid = !unvouched;
     fill_pose(reported.mean, reported.cov, person_, out);
   } else {
     // No acceptable fit: lost at once, no valid pose. The filters coast on their predictions for a

@@ -127,7 +127,7 @@ void read_tracker_section(ConfigReader& r, const YAML::Node& node, TrackerConfig
                           bool& parallel_instances) {
   r.known_keys(node, "tracker",
                {"filters", "parallel_instances", "camera_mask", "tracking_confirmation",
-                "degraded_confirmation", "max_weak_seconds", "weak_valid_at_start", "coast_frames",
+                "degraded_confirmation", "max_weak_seconds", "weak_valid_at_start", "min_hand_view_angle", "coast_frames",
                 "reinitialisation", "nominal_fps", "prior_sigma", "prior_fps", "initial_sigma", "moccd"});
   if (const YAML::Node f = node["filters"]) {
     if (!f.IsSequence() || f.size() < 1 || f.size() > static_cast<std::size_t>(capacity::kMaxFilters))
@@ -154,6 +154,8 @@ void read_tracker_section(ConfigReader& r, const YAML::Node& node, TrackerConfig
     t.max_weak_seconds = r.real(node["max_weak_seconds"], "tracker.max_weak_seconds", 0, 60);
   if (node["weak_valid_at_start"])
     t.weak_valid_at_start = r.boolean(node["weak_valid_at_start"], "tracker.weak_valid_at_start");
+  if (node["min_hand_view_angle"])
+    t.min_hand_view_angle = r.real(node["min_hand_view_angle"], "tracker.min_hand_view_angle", 0, 1.5);
   if (node["coast_frames"]) t.coast_frames = r.integer(node["coast_frames"], "tracker.coast_frames", 0, 1000);
   if (const YAML::Node n = node["reinitialisation"]) {
     const std::string v = r.text(n, "tracker.reinitialisation");
@@ -202,6 +204,7 @@ std::vector<TrackerSetting> tracker_settings(const TrackerConfig& t) {
   out.push_back(number_setting("tracker.degraded_confirmation", t.degraded_confirmation, false));
   out.push_back(number_setting("tracker.max_weak_seconds", t.max_weak_seconds, false));
   out.push_back(text_setting("tracker.weak_valid_at_start", t.weak_valid_at_start ? "true" : "false"));
+  out.push_back(number_setting("tracker.min_hand_view_angle", t.min_hand_view_angle, false));
   out.push_back(number_setting("tracker.coast_frames", t.coast_frames, true));
   out.push_back(text_setting("tracker.reinitialisation",
                              t.reinitialisation == Reinitialisation::kLastGood ? "last_good" : "coarse_pose"));

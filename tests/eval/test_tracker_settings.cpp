@@ -33,6 +33,7 @@ TrackerConfig off_default() {
   t.degraded_confirmation = 0.3;
   t.max_weak_seconds = 1.25;
   t.weak_valid_at_start = true;
+  t.min_hand_view_angle = 0.25;
   t.coast_frames = 4;
   t.reinitialisation = Reinitialisation::kCoarsePose;
   t.nominal_frame_interval = 1.0 / 30.0;
@@ -219,7 +220,7 @@ TEST(EvalTrackerSettings, EverySettingReadsBackAsTheSameValue) {
   settings.config() = off_default();
   const TrackerConfig& t = settings.config();
   const auto wanted = moccd::tracker_settings(t);
-  LONGS_EQUAL(12 + 1 + 8 + 26, wanted.size());  // top-level keys but parallel_instances; outline; ints; reals
+  LONGS_EQUAL(13 + 1 + 8 + 26, wanted.size());  // top-level keys but parallel_instances; outline; ints; reals
   TrackerSettings again;
   for (const TrackerSetting& s : wanted) CHECK_TEXT(again.assign(s.key + "=" + s.yaml, error), error.c_str());
   const auto got = moccd::tracker_settings(again.config());
@@ -227,5 +228,5 @@ TEST(EvalTrackerSettings, EverySettingReadsBackAsTheSameValue) {
     STRCMP_EQUAL(wanted[i].key.c_str(), got[i].key.c_str());
     STRCMP_EQUAL(wanted[i].yaml.c_str(), got[i].yaml.c_str());
   }
-  LONGS_EQUAL(19, settings.changed().size());  // every key changed above, and none else
+  LONGS_EQUAL(20, settings.changed().size());  // every key changed above, and none else
 }

@@ -129,7 +129,7 @@ assert r["tracker_settings"] == {"tracker.filters": "[cv, ca]", "tracker.moccd.m
 assert r["filters"] == ["cv", "ca"] and r["method"] == "moccd", "existing keys kept"
 c = r["tracker_config"]  # every setting the tracker ran with
 assert c["tracker.moccd.max_iterations"] == 2 and c["tracker.moccd.samples_per_camera"] >= 4, c
-assert len(c) == 47 and all(k in c for k in r["tracker_settings"]), sorted(c)
+assert len(c) == 48 and all(k in c for k in r["tracker_settings"]), sorted(c)
 assert c["tracker.moccd.hand_outline"] == "paper", c
 PY
 grep -q "^tracker settings: tracker.filters=\[cv, ca\] tracker.moccd.min_iterations=1 tracker.moccd.max_iterations=2" \

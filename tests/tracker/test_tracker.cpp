@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "heap_counter.hpp"
+#include "moccd/angles.hpp"
 #include "moccd/tracker.hpp"
 #include "silhouette_sequences.hpp"
 #include "test_length.hpp"
@@ -252,5 +253,59 @@ TEST(TrackerLoop, WeakFitsBeforeTheFirstStrongOneAreNotValidUnlessAskedFor) {
     }
     LONGS_EQUAL(first_clean, weak);
     LONGS_EQUAL(at_start ? first_clean : 0, weak_valid);
+  }
+}
+
+namespace {
+// test_phi() with the forearm turned 30 degrees towards the head and the hand `angle` off the line
+// of sight from the rig's centre to the wrist (towards the forearm's side, so the wrist bends
+// some 60 degrees at most, within the fits' anatomical limit).
+Phi hand_towards_the_rig(const Rig& rig, const PersonDimensions& person, double angle) {
+  Phi phi = test_phi();
+  phi[kAlpha1] = 0.5;
+  Vec3 centre = Vec3::Zero();
+  for (int c = 0; c < rig.camera_count; ++c) centre += rig.cameras[c].center_world() / rig.camera_count;
+  const LimbGeometry<Real> g = limb_geometry<Real>(phi, person);
+  const Vec3 towards = (centre - g.p2).normalized();
+  const Vec3 across = (g.forearm_axis - g.forearm_axis.dot(towards) * towards).normalized();
+  const Vec3 hand = std::cos(angle) * towards + std::sin(angle) * across;
+  phi[kAlpha2] = -std::asin(hand.z());
+  phi[kBeta2] = std::atan2(hand.y(), hand.x());
+  return phi;
+}
+}  // namespace
+
+TEST(TrackerLoop, AFitWithTheHandSeenEndOnIsNeverValid) {
+  // The model's own silhouettes, so the fits sit on them and confirm; only the hand's angle to the
+  // cameras' lines of sight differs: 8 degrees (end-on in all three cameras, which lie within 4
+  // degrees of each other from the wrist) or 35 degrees.
+  const Rig rig = make_test_rig(3);
+  const PersonDimensions person = test_person();
+  const int frames = 10;
+  for (const double degrees : {8.0, 35.0}) {
+    const Phi truth = hand_towards_the_rig(rig, person, degrees * kPi / 180);
+    for (const bool rule_on : {true, false}) {
+      TrackerConfig config;
+      if (!rule_on) config.min_hand_view_angle = 0;
+      Tracker tracker;
+      Message error;
+      CHECK_TRUE(ok(tracker.init(config, rig, person, truth, error)));
+      for (int f = 0; f < frames; ++f) {
+        SyntheticViews views;
+        ViewStyle style;
+        style.seed = 300 + static_cast<std::uint32_t>(f);
+        render_silhouettes(rig, person, truth, style, views);
+        TrackOutput out;
+        CHECK_TRUE(ok(tracker.step(f, frame_stamp(f), views.views, out)));
+        const std::string where = std::to_string(degrees) + " degrees, rule " + (rule_on ? "on" : "off") +
+                                  ", frame " + std::to_string(f) + " " + track_state_name(out.state) +
+                                  " confirmation " + std::to_string(out.confirmation);
+        CHECK_TEXT(out.confirmation >= config.tracking_confirmation, where.c_str());
+        CHECK_TEXT(point_errors(out.phi, truth, person).max() < 0.02, where.c_str());
+        const bool end_on = rule_on && degrees < 20;
+        CHECK_TEXT(out.pose_valid == !end_on, where.c_str());
+        CHECK_TEXT(out.state == (end_on ? TrackState::kLost : TrackState::kTracking), where.c_str());
+      }
+    }
   }
 }
