@@ -203,7 +203,8 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
   const bool strong = usable && reported.confirmation >= config_.tracking_confirmation && hand_seen;
   const bool confirmed = strong && reported.cameras_used == enabled_cameras_;
   weak_seconds_ = strong ? 0 : weak_seconds_ + frame_interval_;
-  const bool unvouched = acceptable && (!hand_seen || (!strong && weak_seconds_ > config_.max_weak_seconds));
+  const bool unvouched =
+      acceptable && (!hand_seen || (!strong && weak_seconds_ > config_.max_weak_seconds));
 
   if (acceptable) {
     // A weak fit held too long, or one with the hand end-on, still moves the filters (it is the
@@ -220,8 +221,8 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
     last_good_ = reported.mean;
     have_last_good_ = true;
     out.state = unvouched ? TrackState::kLost
-                : confirmed   ? TrackState::kTracking
-                              : TrackState::kDegraded;
+                : confirmed ? TrackState::kTracking
+                            : TrackState::kDegraded;
     out.pose_valid = !unvouched;
     fill_pose(reported.mean, reported.cov, person_, out);
   } else {

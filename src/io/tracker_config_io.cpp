@@ -127,8 +127,9 @@ void read_tracker_section(ConfigReader& r, const YAML::Node& node, TrackerConfig
                           bool& parallel_instances) {
   r.known_keys(node, "tracker",
                {"filters", "parallel_instances", "camera_mask", "tracking_confirmation",
-                "degraded_confirmation", "max_weak_seconds", "weak_valid_at_start", "min_hand_view_angle", "coast_frames",
-                "reinitialisation", "nominal_fps", "prior_sigma", "prior_fps", "initial_sigma", "moccd"});
+                "degraded_confirmation", "max_weak_seconds", "weak_valid_at_start", "min_hand_view_angle",
+                "coast_frames", "reinitialisation", "nominal_fps", "prior_sigma", "prior_fps", "initial_sigma",
+                "moccd"});
   if (const YAML::Node f = node["filters"]) {
     if (!f.IsSequence() || f.size() < 1 || f.size() > static_cast<std::size_t>(capacity::kMaxFilters))
       r.fail("tracker.filters", "must be a list of 1 to 3 of cp, cv, ca");
