@@ -85,7 +85,7 @@ struct TrackerConfig {
   // A fit whose hand lies within this angle (radians) of the line of sight to the wrist of every
   // camera that delivered an image is never valid, whatever its confirmation (state lost; the
   // filters follow it as they follow a weak fit). Seen so nearly end-on, the hand projects at
-  // most sin(angle) of its length, at 20 degrees a third: for a 13 to 19 cm hand some 4 to 6.5 cm,
+  // most sin(angle) of its length, at 20 degrees a third: for a 10 to 21 cm hand 3.5 to 7 cm,
   // shorter than the 8 cm a palm is broad, so its outline is a blob with no direction, and nothing
   // in the images says where along the line of sight the fingertip lies. It is also where the fits
   // end when they shorten a hand they cannot follow (docs/moccd.md, "A hand seen end-on").
