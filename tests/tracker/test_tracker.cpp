@@ -259,7 +259,7 @@ TEST(TrackerLoop, WeakFitsBeforeTheFirstStrongOneAreNotValidUnlessAskedFor) {
 namespace {
 // test_phi() with the forearm turned 30 degrees towards the head and the hand `angle` off the line
 // of sight from the rig's centre to the wrist (towards the forearm's side, so the wrist bends
-// some 60 degrees at most, within the fits' anatomical limit).
+// about 90 - 30 - angle degrees, within the fits' anatomical limit).
 Phi hand_towards_the_rig(const Rig& rig, const PersonDimensions& person, double angle) {
   Phi phi = test_phi();
   phi[kAlpha1] = 0.5;
@@ -277,8 +277,8 @@ Phi hand_towards_the_rig(const Rig& rig, const PersonDimensions& person, double 
 
 TEST(TrackerLoop, AFitWithTheHandSeenEndOnIsNeverValid) {
   // The model's own silhouettes, so the fits sit on them and confirm; only the hand's angle to the
-  // cameras' lines of sight differs: 8 degrees (end-on in all three cameras, which lie within 4
-  // degrees of each other from the wrist) or 35 degrees.
+  // cameras' lines of sight differs: 8 degrees from the rig's centre (end-on in all three
+  // cameras, which see the wrist from nearly the same direction) or 35 degrees.
   const Rig rig = make_test_rig(3);
   const PersonDimensions person = test_person();
   const int frames = 10;
