@@ -12,7 +12,9 @@ import statistics
 
 UNIT = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 # How far apart the frame benchmark's medians at the start and the end of a run may lie before the
-# report says the host's speed moved during it.
+# report says the host's speed moved during it: above the +8 % of the quiet run of 2026-12-25
+# (3.86 and 4.19 ms), below the -34 % of the run minutes before it that the host slowed (5.6 ms
+# at the start, 3.69 ms when the benchmark was run again, the same instruction counts).
 HOST_MOVED = 0.10
 
 
@@ -183,6 +185,10 @@ def main():
     end_path = os.path.join(d, "bench-end.json")
     frame3_end = Bench(end_path).seconds("BM_TrackerFrame/3", "cpu", "frames") if os.path.exists(end_path) else []
     med_end = spread(frame3_end)
+    med = spread(frame3_cpu)
+    # The end's median against the start's, and whether the host's speed moved between them.
+    host_change = med_end[0] / med[0] - 1 if med and med_end else None
+    host_moved = host_change is not None and abs(host_change) > HOST_MOVED
     ctx = bench.context
     long_run = read_keys(os.path.join(d, "long_run.txt"))
     aarch64 = read_keys(os.path.join(d, "aarch64.3.txt"))
@@ -218,18 +224,14 @@ def main():
       "figure compared with the targets, except where wall time is the point (the long run's jitter, the "
       "parallel speedup). This is a virtual machine: time the hypervisor gives to other guests can still "
       "count as CPU time, so even the CPU times move with the load; the instruction counts do not.")
-    start = spread(frame3_cpu)
-    if start and med_end:
-        # A steady host keeps the repetitions' medians within a few per cent of each other (the
-        # spread of five repetitions here is 2 to 5 %); more than HOST_MOVED apart, it did not hold.
-        moved = abs(med_end[0] / start[0] - 1) > HOST_MOVED
+    if host_change is not None:
         w(f"- The host's speed during the run: the three-filter frame benchmark (`BM_TrackerFrame/3`) took "
           f"{fmt_spread(frame3_cpu)} CPU a frame at the start and {fmt_spread(frame3_end)} at the end, "
-          f"{100 * (med_end[0] / start[0] - 1):+.0f} %, the same code on the same input. "
+          f"{100 * host_change:+.0f} %, the same code on the same input. "
           + (f"The medians differ by more than {100 * HOST_MOVED:.0f} %: the host's speed moved during the run, "
              "and the times below carry that move (the load average does not see the hypervisor's other "
              "guests; the instruction counts do not move)."
-             if moved else f"The medians are within {100 * HOST_MOVED:.0f} %: the host's speed held."))
+             if host_moved else f"The medians are within {100 * HOST_MOVED:.0f} %: the host's speed held."))
     w(f"- Compiler: {meta.get('compiler', '?')}; flags of the core (host preset, Release): `{flags}`.")
     w(f"- Google Benchmark {meta.get('benchmark_library', '?')} (Debian's package, itself built as "
       f"'{ctx.get('library_build_type', '?')}'; that concerns the harness, not the code measured), "
@@ -274,17 +276,16 @@ def main():
     w("")
     w("| target | measured | met |")
     w("|---|---|---|")
-    med = spread(frame3_cpu)
     if med:
         screen = spread(bench.seconds("BM_CameraScreen/0", "cpu"))
         screen_text = (f"; the daemon's camera screen adds {fmt_time(screen[0])} CPU a set before it "
                        "(`BM_CameraScreen/0`, under Every benchmark)" if screen else "")
         verdict = 'yes' if med[0] <= 5e-3 else f'no, {med[0] / 5e-3:.1f} times the target'
         end_text = ""
-        if med_end:
+        if host_change is not None:
             end_text = (f"; the same benchmark at the end of the run: {fmt_spread(frame3_end)}, "
-                        f"{100 * (med_end[0] / med[0] - 1):+.0f} %")
-            if abs(med_end[0] / med[0] - 1) > HOST_MOVED and (med_end[0] <= 5e-3) != (med[0] <= 5e-3):
+                        f"{100 * host_change:+.0f} %")
+            if host_moved and (med_end[0] <= 5e-3) != (med[0] <= 5e-3):
                 verdict += (f" (at the end of the run {'yes' if med_end[0] <= 5e-3 else 'no'}: "
                             "the host's speed moved, see Machine and build)")
         w(f"| median frame time <= 5 ms (aim 2 ms) | {fmt_spread(frame3_cpu)} CPU a frame (wall {fmt_spread(frame3_wall)}; "

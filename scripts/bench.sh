@@ -184,7 +184,7 @@ fi
 
 # The headline benchmark once more, last: on a shared VM the host's speed can move between runs
 # and within one while the load average stays low (a run here measured 5.6 ms a frame, and 3.9 ms
-# fifteen minutes later with the same instruction counts). The two samples, at the start and the
+# ten minutes later with the same instruction counts). The two samples, at the start and the
 # end of the run, show whether it moved during this one.
 echo "bench: the frame benchmark again, at the end of the run"
 "$bin/moccd-bench/moccd-bench" --sequence="$frames" --benchmark_repetitions="$repetitions" \

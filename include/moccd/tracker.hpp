@@ -162,6 +162,7 @@ class Tracker {
   Real frame_interval_ = 0;  // of this frame, from predict()
   Real weak_seconds_ = 0;    // frame time since the last strong fit (init counts as one only
                              // with weak_valid_at_start), while the fits are weak
+  Real min_hand_view_sine_ = 0;  // sin(config_.min_hand_view_angle), once at init
 };
 
 }  // namespace moccd

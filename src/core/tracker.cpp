@@ -10,13 +10,12 @@
 namespace moccd {
 namespace {
 
-// Whether some camera that delivered an image sees the hand of phi at more than min_angle from its
-// line of sight to the wrist (TrackerConfig::min_hand_view_angle).
+// Whether some camera that delivered an image sees the hand of phi at an angle whose sine exceeds
+// min_sine from its line of sight to the wrist (TrackerConfig::min_hand_view_angle).
 bool hand_seen_from_the_side(const Phi& phi, const PersonDimensions& person, const Rig& rig,
-                             const ImageView images[], Real min_angle) {
-  if (!(min_angle > 0)) return true;
+                             const ImageView images[], Real min_sine) {
+  if (!(min_sine > 0)) return true;
   const LimbGeometry<Real> g = limb_geometry<Real>(phi, person);
-  const Real min_sine = std::sin(min_angle);
   for (int c = 0; c < rig.camera_count; ++c) {
     if (!images[c].valid()) continue;
     const Vec3 view = g.p2 - rig.cameras[c].center_world();
@@ -102,6 +101,7 @@ Status Tracker::init(const TrackerConfig& config, const Rig& rig, const PersonDi
   bad_frames_ = 0;
   // Off: as if the last strong fit were long ago, so a weak fit is valid only after a strong one.
   weak_seconds_ = config.weak_valid_at_start ? 0 : std::numeric_limits<Real>::infinity();
+  min_hand_view_sine_ = std::sin(config.min_hand_view_angle);
   reinitialise(initial_pose_);
   return Status::kOk;
 }
@@ -199,7 +199,7 @@ Status Tracker::conclude(std::uint64_t frame_index, std::uint64_t timestamp_ns,
   // A hand seen end-on hides the fingertip: such a fit is not strong, and not valid even as a weak
   // fit shortly after a strong one.
   const bool hand_seen =
-      hand_seen_from_the_side(reported.mean, person_, rig_, enabled, config_.min_hand_view_angle);
+      hand_seen_from_the_side(reported.mean, person_, rig_, enabled, min_hand_view_sine_);
   const bool strong = usable && reported.confirmation >= config_.tracking_confirmation && hand_seen;
   const bool confirmed = strong && reported.cameras_used == enabled_cameras_;
   weak_seconds_ = strong ? 0 : weak_seconds_ + frame_interval_;
